@@ -1,0 +1,47 @@
+# Xplore: a plugin platform for exploration research in deep RL.
+cmake_minimum_required(VERSION 3.25)
+project(xplore VERSION 0.1.0 DESCRIPTION "Exploration research platform for deep RL" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(XPLORE_NATIVE "Compile for this machine's instruction set (-march=native)" ON)
+option(XPLORE_BUILD_TESTS "Build the test suite" ON)
+
+include(GNUInstallDirs)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(tomlplusplus REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+find_package(Threads REQUIRED)
+find_package(GTest REQUIRED)
+
+# Where built binaries land, laid out like the install prefix so the kernel finds its
+# plugins the same way in both: bin/xplore and lib/xplore/plugins/*.so.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(XPLORE_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/xplore/plugins)
+set(XPLORE_PLUGIN_OUTPUT_DIR ${CMAKE_BINARY_DIR}/${XPLORE_PLUGIN_INSTALL_DIR})
+set(CMAKE_BUILD_RPATH_USE_ORIGIN ON)
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(XPLORE_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+include(sdk/cmake/XploreHelpers.cmake)
+
+enable_testing()
+add_subdirectory(sdk)
+add_subdirectory(kernel)
+add_subdirectory(plugins)
+if(XPLORE_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+add_subdirectory(packaging)

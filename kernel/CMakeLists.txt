@@ -1,0 +1,20 @@
+# The kernel: plugin loader, manifests, trainer loop and the `xplore` command.
+add_library(xplore_kernel STATIC
+  src/check.cc
+  src/components.cc
+  src/experiment.cc
+  src/loader.cc
+  src/manifest.cc
+  src/run_store.cc
+  src/suggest.cc
+  src/trainer.cc
+)
+target_include_directories(xplore_kernel PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_definitions(xplore_kernel PUBLIC BOOST_DLL_USE_STD_FS)
+target_link_libraries(xplore_kernel PUBLIC xplore_sdk xplore_conformance tomlplusplus::tomlplusplus Boost::headers ${CMAKE_DL_LIBS} Threads::Threads)
+
+add_executable(xplore src/main.cc)
+add_executable(xplore::xplore ALIAS xplore)
+target_link_libraries(xplore PRIVATE xplore_kernel)
+set_target_properties(xplore PROPERTIES EXPORT_NAME xplore)
+install(TARGETS xplore EXPORT xploreTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,16 @@
+// `xplore check`: the SDK's conformance suites over loaded components, as a report.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "loader.h"
+
+namespace xplore::kernel {
+
+// Runs every conformance suite on the component `target` (an id) or on every component
+// of the plugin file `target`. `gtest_args` are passed to GoogleTest (e.g. a filter).
+// Returns 0 when every check passed, 1 otherwise.
+int run_check(const std::string& target, PluginLoader& loader, const std::vector<std::string>& gtest_args);
+
+}  // namespace xplore::kernel

@@ -1,0 +1,65 @@
+// An experiment assembled from a manifest: settings, components, env instances and
+// replay streams, all made and checked before a run folder exists.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "components.h"
+#include "loader.h"
+#include "manifest.h"
+#include "xplore/replay.h"
+
+namespace xplore::kernel {
+
+// [run]: what the run is and where it goes.
+struct RunSettings {
+  std::string name;
+  std::int64_t seed = 0;
+  int threads = 1;
+  std::filesystem::path output;  // folder that holds runs, resolved against the manifest
+};
+
+// [trainer]: the loop's budget and rhythm.
+struct TrainerSettings {
+  std::int64_t total_steps = 0;    // iterations; every actor steps once per iteration
+  std::int64_t warmup_steps = 0;   // iterations of uniform random actions before training
+  std::int64_t train_every = 1;
+  std::int64_t updates_per_train = 1;
+  std::int64_t batch_size = 128;
+  std::int64_t replay_capacity = 0;  // per actor stream
+  std::int64_t eval_every = 0;
+  std::int64_t eval_episodes = 10;
+  bool progress = true;
+};
+
+ParamSchema run_schema();
+ParamSchema trainer_schema();
+
+struct Experiment {
+  Manifest manifest;
+  RunSettings run;
+  TrainerSettings trainer;
+  ComponentRef env_ref, learner_ref, explorer_ref;
+  Params run_params, trainer_params, env_params, learner_params, explorer_params;
+  EnvSpec spec;
+  Rng root;
+  std::shared_ptr<Learner> learner;
+  std::shared_ptr<Explorer> explorer;
+  std::vector<std::shared_ptr<Learner>> extra_learners;  // made for the explorer (Qx)
+  std::vector<std::shared_ptr<Env>> actor_envs;
+  std::shared_ptr<Env> eval_env;
+  std::vector<std::unique_ptr<ReplayBuffer>> streams;
+
+  // The resolved manifest (every parameter, defaults included) as TOML.
+  std::string resolved_manifest() const;
+};
+
+// Validates every section, makes every component and env instance, and sizes the
+// replay streams (reporting their memory before allocating). Throws ManifestError or
+// ComponentError; nothing is written to disk.
+std::unique_ptr<Experiment> build_experiment(Manifest manifest, const PluginLoader& loader);
+
+}  // namespace xplore::kernel

@@ -1,0 +1,199 @@
+// The `xplore` command: run, plugins, check.
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "check.h"
+#include "experiment.h"
+#include "loader.h"
+#include "manifest.h"
+#include "run_store.h"
+#include "trainer.h"
+#include "xplore/version.h"
+
+namespace fs = std::filesystem;
+using namespace xplore;
+using namespace xplore::kernel;
+
+namespace {
+
+constexpr int kExitFailure = 1;  // a run or a check failed
+constexpr int kExitUsage = 2;    // bad command line or manifest
+
+const char* kUsage = R"(usage: xplore COMMAND [ARGS]
+
+commands:
+  run MANIFEST [--set SECTION.KEY=VALUE]... [--force]
+                          train the experiment a manifest describes; the run folder is
+                          <run.output>/<run.name>/seed<run.seed>
+  plugins                 list every plugin and component with its parameters
+  check ID_OR_PLUGIN_FILE [GTEST_FLAGS]
+                          run the conformance suites on one component or on every
+                          component of a plugin file
+  version                 print the kernel and SDK versions
+
+options for every command:
+  --plugin-path DIR       look for plugins in DIR first (repeatable); XPLORE_PLUGIN_PATH
+                          and the install folder are searched after it
+)";
+
+struct CommandLine {
+  std::string command;
+  std::vector<std::string> positional, overrides, plugin_paths, passthrough;
+  bool force = false;
+};
+
+CommandLine parse(int argc, char** argv) {
+  CommandLine cl;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](const char* flag) {
+      if (i + 1 >= argc) throw std::invalid_argument(std::string(flag) + " needs a value");
+      return std::string(argv[++i]);
+    };
+    if (a == "--set") cl.overrides.push_back(value("--set"));
+    else if (a.rfind("--set=", 0) == 0) cl.overrides.push_back(a.substr(6));
+    else if (a == "--plugin-path") cl.plugin_paths.push_back(value("--plugin-path"));
+    else if (a == "--force") cl.force = true;
+    else if (a == "-h" || a == "--help") cl.command = "help";
+    else if (a.rfind("--gtest", 0) == 0) cl.passthrough.push_back(a);
+    else if (a.rfind("--", 0) == 0) throw std::invalid_argument("unknown option " + a);
+    else if (cl.command.empty()) cl.command = a;
+    else cl.positional.push_back(a);
+  }
+  return cl;
+}
+
+void report_failures(const PluginLoader& loader) {
+  for (const auto& f : loader.failures())
+    std::fprintf(stderr, "warning: plugin %s not loaded: %s\n", f.path.c_str(), f.reason.c_str());
+}
+
+PluginLoader load_plugins(const std::vector<fs::path>& first) {
+  PluginLoader loader;
+  std::vector<fs::path> folders = first;
+  for (auto& p : PluginLoader::default_search_path()) folders.push_back(p);
+  loader.load_folders(folders);
+  return loader;
+}
+
+std::vector<fs::path> as_paths(const std::vector<std::string>& v) { return {v.begin(), v.end()}; }
+
+int cmd_run(const CommandLine& cl) {
+  if (cl.positional.size() != 1) {
+    std::fprintf(stderr, "usage: xplore run MANIFEST [--set SECTION.KEY=VALUE]... [--force]\n");
+    return kExitUsage;
+  }
+  std::unique_ptr<Experiment> x;
+  PluginLoader loader;
+  try {
+    Manifest m = load_manifest(cl.positional[0], cl.overrides);
+    auto first = as_paths(cl.plugin_paths);
+    first.insert(first.end(), m.plugin_paths.begin(), m.plugin_paths.end());
+    loader = load_plugins(first);
+    report_failures(loader);
+    x = build_experiment(std::move(m), loader);
+  } catch (const ManifestError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitFailure;
+  }
+
+  const fs::path dir = x->run.output / x->run.name / ("seed" + std::to_string(x->run.seed));
+  try {
+    RunStore store(dir, cl.force);
+    store.write_file("manifest.resolved.toml", x->resolved_manifest());
+    std::printf("run %s: %s with %s and %s, seed %lld, %lld steps -> %s\n", x->run.name.c_str(), x->manifest.env.id.c_str(),
+                x->manifest.learner.id.c_str(), x->manifest.explorer.id.c_str(), static_cast<long long>(x->run.seed),
+                static_cast<long long>(x->trainer.total_steps), dir.c_str());
+    std::fflush(stdout);
+    const TrainSummary s = train(*x, store);
+    std::printf("\ndone: %lld steps in %.1f s (%.0f steps/s)\n", static_cast<long long>(s.steps), s.wall_seconds,
+                static_cast<double>(s.steps) / std::max(1e-9, s.wall_seconds));
+    for (const auto& [who, e] : s.final_eval) {
+      std::printf("  final evaluation, %-10s return %8.1f +/- %.1f", who.c_str(), e.mean_return, e.std_return);
+      if (!std::isnan(e.success_rate)) std::printf("  success %.0f%%", 100 * e.success_rate);
+      std::printf("\n");
+    }
+    std::printf("  metrics: %s\n", (dir / "metrics.csv").c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "\nerror: %s\n", e.what());
+    return kExitFailure;
+  }
+  return 0;
+}
+
+std::string range_text(const ParamSpec& s) {
+  if (!s.choices.empty()) {
+    std::string out = "one of";
+    for (const auto& c : s.choices) out += " " + c;
+    return out;
+  }
+  char buf[96] = "";
+  if (s.min && s.max) std::snprintf(buf, sizeof buf, "[%g, %g]", *s.min, *s.max);
+  else if (s.min) std::snprintf(buf, sizeof buf, ">= %g", *s.min);
+  else if (s.max) std::snprintf(buf, sizeof buf, "<= %g", *s.max);
+  return buf;
+}
+
+int cmd_plugins(const CommandLine& cl) {
+  PluginLoader loader = load_plugins(as_paths(cl.plugin_paths));
+  for (const auto& p : loader.plugins()) {
+    std::printf("plugin %s %s  (SDK %s)  %s\n", p->name.c_str(), p->version.c_str(), p->sdk_version.c_str(), p->path.c_str());
+    for (const auto& e : p->components->entries()) {
+      const auto dash = e.id.rfind("-v");
+      const std::string version = dash == std::string::npos ? "" : e.id.substr(dash + 1);
+      std::printf("  %-8s %-36s %-4s %s\n", component_kind_name(e.kind), e.id.c_str(), version.c_str(), e.summary.c_str());
+      for (const auto& s : e.schema.specs())
+        std::printf("      %-20s %-8s = %-14s %-16s %s\n", s.name.c_str(), param_type_name(s.type),
+                    format_param_value(s.default_value).c_str(), range_text(s).c_str(), s.doc.c_str());
+    }
+    std::printf("\n");
+  }
+  if (loader.plugins().empty()) std::printf("no plugins found\n");
+  for (const auto& f : loader.failures()) std::printf("problem: %s\n    %s\n", f.path.c_str(), f.reason.c_str());
+  std::printf("searched:");
+  auto folders = as_paths(cl.plugin_paths);
+  for (auto& p : PluginLoader::default_search_path()) folders.push_back(p);
+  for (const auto& f : folders) std::printf(" %s", f.c_str());
+  std::printf("\n");
+  return 0;
+}
+
+int cmd_check(const CommandLine& cl) {
+  if (cl.positional.size() != 1) {
+    std::fprintf(stderr, "usage: xplore check ID_OR_PLUGIN_FILE [GTEST_FLAGS]\n");
+    return kExitUsage;
+  }
+  PluginLoader loader = load_plugins(as_paths(cl.plugin_paths));
+  return run_check(cl.positional[0], loader, cl.passthrough);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CommandLine cl;
+  try {
+    cl = parse(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "xplore: %s\n%s", e.what(), kUsage);
+    return kExitUsage;
+  }
+  if (cl.command == "run") return cmd_run(cl);
+  if (cl.command == "plugins") return cmd_plugins(cl);
+  if (cl.command == "check") return cmd_check(cl);
+  if (cl.command == "version") {
+    std::printf("xplore %s (SDK %s, ABI %u, %s)\n", kSdkVersion, kSdkVersion, kAbiVersion, kToolchainTag);
+    return 0;
+  }
+  if (cl.command == "help" || cl.command.empty()) {
+    std::printf("%s", kUsage);
+    return cl.command.empty() ? kExitUsage : 0;
+  }
+  std::fprintf(stderr, "xplore: unknown command '%s'\n%s", cl.command.c_str(), kUsage);
+  return kExitUsage;
+}

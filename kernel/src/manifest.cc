@@ -1,0 +1,250 @@
+// Manifest loading (toml++), includes, overrides and schema validation.
+#include "manifest.h"
+
+#include <algorithm>
+#include <chrono>
+#include <ctime>
+#include <set>
+#include <sstream>
+
+#include <toml++/toml.h>
+
+#include "suggest.h"
+#include "xplore/version.h"
+
+namespace fs = std::filesystem;
+
+namespace xplore::kernel {
+namespace {
+
+const std::vector<std::string> kTopLevel = {"include", "run", "trainer", "env", "learner", "explorer"};
+
+SourceRef ref_of(const toml::source_region& r) {
+  SourceRef s;
+  s.file = r.path ? *r.path : "";
+  s.line = static_cast<int>(r.begin.line);
+  s.column = static_cast<int>(r.begin.column);
+  if (s.file.rfind("--set", 0) == 0) s.line = s.column = 0;
+  return s;
+}
+
+std::string at(const toml::source_region& r) { return ref_of(r).describe() + ": "; }
+
+toml::table parse_toml_file(const fs::path& file) {
+  try {
+    return toml::parse_file(file.string());
+  } catch (const toml::parse_error& e) {
+    std::ostringstream os;
+    os << at(e.source()) << "TOML syntax error: " << e.description();
+    throw ManifestError(os.str());
+  }
+}
+
+// Overlays `top` on `base`: tables merge key by key, anything else replaces.
+void merge_into(toml::table& base, const toml::table& top) {
+  for (auto&& [k, v] : top) {
+    auto* existing = base.get(k);
+    if (existing && existing->is_table() && v.is_table()) {
+      merge_into(*existing->as_table(), *v.as_table());
+    } else {
+      base.insert_or_assign(k, v);
+    }
+  }
+}
+
+toml::table load_with_includes(const fs::path& file, std::vector<fs::path>& stack) {
+  std::error_code ec;
+  const fs::path canonical = fs::weakly_canonical(file, ec);
+  if (!fs::exists(canonical)) {
+    throw ManifestError(file.string() + ": manifest not found");
+  }
+  if (std::find(stack.begin(), stack.end(), canonical) != stack.end()) {
+    std::string chain;
+    for (const auto& p : stack) chain += p.string() + " -> ";
+    throw ManifestError(file.string() + ": include cycle: " + chain + canonical.string());
+  }
+  stack.push_back(canonical);
+  toml::table here = parse_toml_file(file);
+  toml::table result;
+  if (auto* inc = here.get("include")) {
+    std::vector<std::pair<std::string, toml::source_region>> includes;
+    if (auto* s = inc->as_string()) {
+      includes.emplace_back(s->get(), s->source());
+    } else if (auto* arr = inc->as_array()) {
+      for (auto& n : *arr) {
+        if (!n.is_string()) throw ManifestError(at(n.source()) + "'include' entries must be strings (file names)");
+        includes.emplace_back(n.as_string()->get(), n.source());
+      }
+    } else {
+      throw ManifestError(at(inc->source()) + "'include' must be a file name or a list of file names");
+    }
+    for (const auto& [name, where] : includes) {
+      const fs::path target = file.parent_path() / name;
+      if (!fs::exists(target)) throw ManifestError(at(where) + "included file '" + name + "' not found (looked for " + target.string() + ")");
+      merge_into(result, load_with_includes(target, stack));
+    }
+    here.erase("include");
+  }
+  merge_into(result, here);
+  stack.pop_back();
+  return result;
+}
+
+void apply_override(toml::table& root, const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ManifestError("--set " + text + ": expected section.key=value");
+  const std::string path = text.substr(0, eq);
+  const std::string value = text.substr(eq + 1);
+  const auto dot = path.find('.');
+  if (dot == std::string::npos)
+    throw ManifestError("--set " + text + ": expected section.key=value (e.g. learner.lr=3e-4)");
+  const std::string source = "--set " + text;
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + value, source);
+  } catch (const toml::parse_error&) {
+    // a bare word is a string
+    parsed = toml::parse("v = \"\"", source);
+    parsed.insert_or_assign("v", toml::value<std::string>(value));
+  }
+  // walk section.sub.key, creating tables on the way
+  toml::table* t = &root;
+  std::stringstream ss(path);
+  std::vector<std::string> parts;
+  for (std::string p; std::getline(ss, p, '.');) parts.push_back(p);
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    auto* n = t->get(parts[i]);
+    if (!n) {
+      t->insert(parts[i], toml::table{});
+      n = t->get(parts[i]);
+    }
+    if (!n->is_table()) throw ManifestError(source + ": '" + parts[i] + "' is not a table");
+    t = n->as_table();
+  }
+  t->insert_or_assign(parts.back(), *parsed.get("v"));
+}
+
+ParamValue to_value(const toml::node& n, const std::string& key);
+
+Params to_params(const toml::table& t, const std::string& where) {
+  Params p;
+  p.origin = ref_of(t.source());
+  for (auto&& [k, v] : t) {
+    const std::string key(k.str());
+    p.set(key, to_value(v, where + "." + key), ref_of(k.source()));
+  }
+  return p;
+}
+
+ParamValue to_value(const toml::node& n, const std::string& key) {
+  if (auto* b = n.as_boolean()) return b->get();
+  if (auto* i = n.as_integer()) return static_cast<std::int64_t>(i->get());
+  if (auto* d = n.as_floating_point()) return d->get();
+  if (auto* s = n.as_string()) return s->get();
+  if (auto* t = n.as_table()) return std::make_shared<const Params>(to_params(*t, key));
+  throw ManifestError(at(n.source()) + "'" + key + "': arrays and dates are not parameter values here");
+}
+
+Section read_section(const toml::table& root, const std::string& name, bool component) {
+  Section s;
+  s.name = name;
+  const auto* node = root.get(name);
+  if (!node) return s;
+  if (!node->is_table()) throw ManifestError(at(node->source()) + "'" + name + "' must be a table ([" + name + "])");
+  s.present = true;
+  toml::table t = *node->as_table();
+  if (component) {
+    auto* id = t.get("id");
+    if (!id) throw ManifestError(at(node->source()) + "[" + name + "] needs an 'id' naming the component");
+    if (!id->is_string()) throw ManifestError(at(id->source()) + "[" + name + "] id must be a string");
+    s.id = id->as_string()->get();
+    s.id_source = ref_of(id->source());
+    t.erase("id");
+  }
+  if (name == "run") t.erase("plugin_paths");
+  s.params = to_params(t, name);
+  s.params.origin = ref_of(node->source());
+  return s;
+}
+
+}  // namespace
+
+Manifest load_manifest(const fs::path& file, const std::vector<std::string>& overrides) {
+  std::vector<fs::path> stack;
+  toml::table root = load_with_includes(file, stack);
+  for (const auto& o : overrides) apply_override(root, o);
+
+  for (auto&& [k, v] : root) {
+    const std::string key(k.str());
+    if (std::find(kTopLevel.begin(), kTopLevel.end(), key) == kTopLevel.end())
+      throw ManifestError(at(k.source()) + "unknown top-level key '" + key + "'" + did_you_mean(key, kTopLevel) +
+                          "; a manifest has [run], [trainer], [env], [learner] and [explorer]");
+  }
+
+  Manifest m;
+  m.file = file;
+  m.dir = fs::absolute(file).parent_path();
+  m.run = read_section(root, "run", false);
+  m.trainer = read_section(root, "trainer", false);
+  m.env = read_section(root, "env", true);
+  m.learner = read_section(root, "learner", true);
+  m.explorer = read_section(root, "explorer", true);
+  for (const char* required : {"env", "learner", "explorer"})
+    if (!root.get(required)) throw ManifestError(file.string() + ": missing the [" + std::string(required) + "] table");
+
+  if (auto* run = root.get("run"); run && run->is_table()) {
+    if (auto* pp = run->as_table()->get("plugin_paths")) {
+      auto* arr = pp->as_array();
+      if (!arr) throw ManifestError(at(pp->source()) + "plugin_paths must be a list of folders");
+      for (auto& n : *arr) {
+        if (!n.is_string()) throw ManifestError(at(n.source()) + "plugin_paths entries must be strings");
+        fs::path p = n.as_string()->get();
+        const auto& src = n.source();
+        const fs::path base = src.path && src.path->rfind("--set", 0) != 0 ? fs::absolute(fs::path(*src.path)).parent_path() : m.dir;
+        m.plugin_paths.push_back(p.is_absolute() ? p : base / p);
+      }
+    }
+  }
+  return m;
+}
+
+Params validate(const Section& section, const ParamSchema& schema, const std::string& what) {
+  std::vector<std::string> known;
+  for (const auto& s : schema.specs()) known.push_back(s.name);
+  for (const auto& [key, entry] : section.params.entries()) {
+    if (schema.find(key)) continue;
+    std::string msg = entry.source.describe() + ": unknown key '" + key + "' in " + what + did_you_mean(key, known);
+    msg += "; known keys: ";
+    if (known.empty()) msg += "none";
+    for (std::size_t i = 0; i < known.size(); ++i) msg += (i ? ", " : "") + known[i];
+    throw ManifestError(msg);
+  }
+  try {
+    return apply_schema(schema, section.params);
+  } catch (const ParamError& e) {
+    throw ManifestError(std::string(e.what()) + " in " + what);
+  }
+}
+
+std::string render_resolved(const Manifest& m, const std::vector<ResolvedSection>& sections) {
+  std::ostringstream os;
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  char stamp[64];
+  std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  os << "# Resolved by xplore " << kSdkVersion << " from " << m.file.string() << " at " << stamp << "\n";
+  os << "# Every parameter is listed, defaults included; running this file reproduces the run.\n";
+  for (const auto& s : sections) {
+    os << "\n[" << s.name << "]\n";
+    if (!s.id.empty()) os << "id = \"" << s.id << "\"\n";
+    if (s.name == "run" && !m.plugin_paths.empty()) {
+      os << "plugin_paths = [";
+      for (std::size_t i = 0; i < m.plugin_paths.size(); ++i) os << (i ? ", " : "") << '"' << m.plugin_paths[i].string() << '"';
+      os << "]\n";
+    }
+    for (const auto& [k, e] : s.params.entries()) os << k << " = " << format_param_value(e.value) << "\n";
+  }
+  return os.str();
+}
+
+}  // namespace xplore::kernel

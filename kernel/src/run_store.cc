@@ -1,0 +1,76 @@
+// Run folders: atomic file writes, metrics rows and the log.
+#include "run_store.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <map>
+#include <stdexcept>
+
+namespace fs = std::filesystem;
+
+namespace xplore::kernel {
+
+RunStore::RunStore(fs::path dir, bool replace) : dir_(std::move(dir)) {
+  if (fs::exists(dir_ / "metrics.csv") || fs::exists(dir_ / "manifest.resolved.toml")) {
+    if (!replace)
+      throw std::runtime_error("run folder " + dir_.string() +
+                               " already holds a run; pass --force to replace it, or choose another run.name or seed");
+    for (const char* f : {"metrics.csv", "manifest.resolved.toml", "log.txt"}) fs::remove(dir_ / f);
+  }
+  fs::create_directories(dir_);
+  metrics_ = std::fopen((dir_ / "metrics.csv").c_str(), "w");
+  log_ = std::fopen((dir_ / "log.txt").c_str(), "w");
+  if (!metrics_ || !log_) throw std::runtime_error("cannot write into run folder " + dir_.string());
+}
+
+RunStore::~RunStore() {
+  if (metrics_) std::fclose(metrics_);
+  if (log_) std::fclose(log_);
+}
+
+void RunStore::write_file(const std::string& name, const std::string& content) const {
+  const fs::path final_path = dir_ / name;
+  const fs::path tmp = dir_ / (name + ".tmp");
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0) throw std::runtime_error("cannot write " + tmp.string());
+  std::size_t done = 0;
+  while (done < content.size()) {
+    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+    if (n <= 0) {
+      ::close(fd);
+      throw std::runtime_error("write failed for " + tmp.string());
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  ::fsync(fd);
+  ::close(fd);
+  fs::rename(tmp, final_path);
+}
+
+void RunStore::append_metrics(const std::vector<std::pair<std::string, double>>& row) {
+  if (columns_.empty()) {
+    for (std::size_t i = 0; i < row.size(); ++i) {
+      columns_.push_back(row[i].first);
+      std::fprintf(metrics_, "%s%s", i ? "," : "", row[i].first.c_str());
+    }
+    std::fprintf(metrics_, "\n");
+  }
+  std::map<std::string, double> values(row.begin(), row.end());
+  for (std::size_t i = 0; i < columns_.size(); ++i) {
+    if (i) std::fputc(',', metrics_);
+    auto it = values.find(columns_[i]);
+    if (it == values.end() || std::isnan(it->second)) continue;
+    std::fprintf(metrics_, "%.9g", it->second);
+  }
+  std::fputc('\n', metrics_);
+  std::fflush(metrics_);
+}
+
+void RunStore::log(const std::string& line) {
+  std::fprintf(log_, "%s\n", line.c_str());
+  std::fflush(log_);
+}
+
+}  // namespace xplore::kernel

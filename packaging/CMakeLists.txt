@@ -1,0 +1,16 @@
+# The installed CMake package: find_package(xplore) gives xplore::sdk, xplore::conformance,
+# xplore::xplore, xplore_add_plugin() and xplore_add_conformance_tests().
+include(CMakePackageConfigHelpers)
+set(XPLORE_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/xplore)
+
+install(EXPORT xploreTargets NAMESPACE xplore:: DESTINATION ${XPLORE_CMAKE_INSTALL_DIR})
+configure_package_config_file(xploreConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/xploreConfig.cmake
+  INSTALL_DESTINATION ${XPLORE_CMAKE_INSTALL_DIR}
+  PATH_VARS XPLORE_PLUGIN_INSTALL_DIR)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/xploreConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES
+  ${CMAKE_CURRENT_BINARY_DIR}/xploreConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/xploreConfigVersion.cmake
+  ${PROJECT_SOURCE_DIR}/sdk/cmake/XploreHelpers.cmake
+  DESTINATION ${XPLORE_CMAKE_INSTALL_DIR})

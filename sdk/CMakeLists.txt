@@ -1,0 +1,44 @@
+# libxplore_sdk (interfaces, spaces, layers, replay, archives) and the conformance suites.
+add_library(xplore_sdk SHARED
+  src/archive.cc
+  src/batch.cc
+  src/explorer.cc
+  src/params.cc
+  src/plugin.cc
+  src/replay.cc
+  src/rng.cc
+  src/space.cc
+  src/stats.cc
+  src/nn/cem.cc
+  src/nn/mlp.cc
+  src/nn/optim.cc
+)
+add_library(xplore::sdk ALIAS xplore_sdk)
+target_include_directories(xplore_sdk PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(xplore_sdk PRIVATE Eigen3::Eigen)
+set_target_properties(xplore_sdk PROPERTIES
+  OUTPUT_NAME xplore_sdk
+  VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
+  EXPORT_NAME sdk)
+
+# The abstract GoogleTest suites every component must pass (DESIGN.md, Tests).
+add_library(xplore_conformance SHARED
+  src/testing/env_conformance.cc
+  src/testing/learner_conformance.cc
+  src/testing/explorer_conformance.cc
+  src/testing/cases.cc
+)
+add_library(xplore::conformance ALIAS xplore_conformance)
+target_link_libraries(xplore_conformance PUBLIC xplore_sdk GTest::gtest)
+set_target_properties(xplore_conformance PROPERTIES
+  VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
+  EXPORT_NAME conformance)
+
+install(TARGETS xplore_sdk xplore_conformance EXPORT xploreTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/xplore DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

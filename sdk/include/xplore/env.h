@@ -1,0 +1,73 @@
+// The environment interface: spaces, reset and step, Gymnasium's conventions.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <span>
+#include <stdexcept>
+#include <string>
+
+#include "xplore/space.h"
+
+namespace xplore {
+
+// Where the goal parts sit inside a goal environment's flat observation
+// (observation, then achieved goal, then desired goal, or as the env documents).
+struct GoalLayout {
+  std::size_t goal_dim = 0;
+  std::size_t achieved_offset = 0;
+  std::size_t desired_offset = 0;
+};
+
+struct EnvSpec {
+  Space observation;
+  Space action;
+  int max_episode_steps = 0;          // the env truncates itself at this step count
+  std::optional<GoalLayout> goal;     // set by goal environments only
+};
+
+struct StepResult {
+  float reward = 0.0f;
+  bool terminated = false;  // a true end of the episode: no bootstrap
+  bool truncated = false;   // a time limit: bootstrap
+  // 1 or 0 where the task has a notion of success, NaN where it does not.
+  float is_success = std::numeric_limits<float>::quiet_NaN();
+};
+
+// Thrown when an env is used against its protocol (step before reset, wrong sizes).
+class EnvUsageError : public std::logic_error {
+ public:
+  using std::logic_error::logic_error;
+};
+
+class Env {
+ public:
+  virtual ~Env() = default;
+
+  // Spaces and limits; stable for the life of the object.
+  virtual const EnvSpec& spec() const = 0;
+
+  // Starts an episode and writes the first observation. An explicit seed reseeds the
+  // env's stream; none continues it.
+  virtual void reset(std::optional<std::uint64_t> seed, std::span<float> observation) = 0;
+
+  // Applies an action and writes the next observation. Throws EnvUsageError before the
+  // first reset and after an episode has ended.
+  virtual StepResult step(std::span<const float> action, std::span<float> observation) = 0;
+
+  // Goal environments: the reward step would give for these goals.
+  virtual float compute_reward(std::span<const float> achieved, std::span<const float> desired) const {
+    (void)achieved;
+    (void)desired;
+    throw EnvUsageError("compute_reward: not a goal environment");
+  }
+};
+
+// What the kernel tells an env at construction.
+struct EnvContext {
+  std::string instance_name;  // e.g. "actor0", "eval"
+};
+
+}  // namespace xplore

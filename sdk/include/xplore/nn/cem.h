@@ -1,0 +1,50 @@
+// The cross-entropy method over normalised actions in [-1, 1] (QT-Opt / CGP style).
+#pragma once
+
+#include <functional>
+#include <span>
+#include <vector>
+
+#include "xplore/rng.h"
+
+namespace xplore::nn {
+
+struct CemConfig {
+  int samples = 64;    // candidates per problem and iteration
+  int elites = 6;      // best candidates that refit the Gaussian
+  int iterations = 2;
+  float init_std = 1.0f;
+  float min_std = 1e-3f;  // floor on the refitted std, so a collapsed elite set still explores
+};
+
+// Scores `rows` candidate actions (rows x action_dim, in [-1, 1]) into scores[rows];
+// rows is groups * samples, candidates of group g are rows g*samples .. (g+1)*samples-1.
+using CemScoreFn = std::function<void(const float* candidates, int rows, float* scores)>;
+
+// Solves `groups` independent maximisations at once. Each keeps a per-dimension Gaussian
+// over pre-squash values (mean 0, std init_std at the start); samples are squashed with
+// tanh into [-1, 1]; the elites refit mean and std; the best candidate seen in any
+// iteration is the answer (the first one on ties). Gaussian noise comes from `rng` in
+// pairs (Box-Muller, both values kept, one 64-bit draw per pair), so a call is
+// deterministic for an Rng state. Buffers are reused across calls: once warm for a group
+// count, maximize allocates nothing. A NaN score counts as -infinity.
+class Cem {
+ public:
+  Cem() = default;
+  Cem(int action_dim, CemConfig config);
+
+  // Writes groups x action_dim best actions into `out`.
+  void maximize(int groups, Rng& rng, const CemScoreFn& score, float* out);
+
+  int action_dim() const { return action_dim_; }
+  const CemConfig& config() const { return config_; }
+
+ private:
+  int action_dim_ = 0;
+  CemConfig config_;
+  std::vector<float> mean_, std_, raw_, cand_, scores_, best_score_;
+  std::vector<float> noise_;  // uniforms for Box-Muller
+  std::vector<int> order_;
+};
+
+}  // namespace xplore::nn

@@ -1,0 +1,62 @@
+// Optimisers over a flat parameter span: Adam and RMSProp (plain or centred).
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "xplore/archive.h"
+
+namespace xplore::nn {
+
+struct AdamConfig {
+  float lr = 1e-3f;
+  float beta1 = 0.9f;
+  float beta2 = 0.999f;
+  float eps = 1e-8f;
+};
+
+class Adam {
+ public:
+  Adam() = default;
+  Adam(std::size_t num_params, AdamConfig config);
+  // One step: params -= lr * mhat / (sqrt(vhat) + eps), PyTorch's formulation.
+  void step(std::span<float> params, std::span<const float> grads);
+  const AdamConfig& config() const { return config_; }
+  // Steps taken so far (the t of the bias corrections).
+  std::uint64_t steps() const { return t_; }
+  void save(ArchiveWriter& out, std::string_view name) const;
+  void load(const ArchiveReader& in, std::string_view name);
+
+ private:
+  AdamConfig config_;
+  std::vector<float> m_, v_;
+  std::uint64_t t_ = 0;
+};
+
+struct RmsPropConfig {
+  float lr = 2.5e-4f;
+  float decay = 0.95f;   // rho, the moving-average factor of squared gradients
+  float eps = 1e-5f;
+  float momentum = 0.0f;
+  bool centered = true;  // divide by the variance (g2 - g^2), not the raw second moment
+};
+
+class RmsProp {
+ public:
+  RmsProp() = default;
+  RmsProp(std::size_t num_params, RmsPropConfig config);
+  // One step, PyTorch's RMSprop with alpha = decay: sq = decay sq + (1 - decay) g^2;
+  // params -= lr g / (sqrt(sq [- mean^2 if centred]) + eps), through momentum if set.
+  void step(std::span<float> params, std::span<const float> grads);
+  const RmsPropConfig& config() const { return config_; }
+  void save(ArchiveWriter& out, std::string_view name) const;
+  void load(const ArchiveReader& in, std::string_view name);
+
+ private:
+  RmsPropConfig config_;
+  std::vector<float> sq_, mean_, mom_;
+};
+
+}  // namespace xplore::nn

@@ -1,0 +1,179 @@
+// The Env conformance suite: Gymnasium's check_env, ported to Xplore's interface.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "xplore/testing/conformance.h"
+
+namespace xplore::testing {
+namespace {
+
+class EnvConformance : public ::testing::TestWithParam<EnvCase> {
+ protected:
+  std::shared_ptr<Env> make() {
+    auto env = GetParam().make();
+    if (!env) throw std::runtime_error("factory returned no env");
+    return env;
+  }
+
+  // A rollout of `steps` random actions (drawn from a fixed stream) after reset(seed);
+  // observations and rewards in one flat vector, episodes restarted as they end.
+  static std::vector<float> rollout(Env& env, std::uint64_t seed, int steps) {
+    const auto& spec = env.spec();
+    std::vector<float> obs(spec.observation.dim()), act(spec.action.dim()), trace;
+    Rng actions(1234);
+    env.reset(seed, obs);
+    trace.insert(trace.end(), obs.begin(), obs.end());
+    for (int t = 0; t < steps; ++t) {
+      random_action(spec.action, actions, act);
+      const StepResult r = env.step(act, obs);
+      trace.insert(trace.end(), obs.begin(), obs.end());
+      trace.push_back(r.reward);
+      if (r.terminated || r.truncated) env.reset(std::nullopt, obs);
+    }
+    return trace;
+  }
+
+  static void random_action(const Space& s, Rng& rng, std::span<float> out) {
+    if (s.is_discrete()) {
+      out[0] = static_cast<float>(rng.integer(s.n()));
+      return;
+    }
+    for (std::size_t i = 0; i < out.size(); ++i) out[i] = rng.uniform(s.low()[i], s.high()[i]);
+  }
+};
+
+TEST_P(EnvConformance, spaces_well_formed) {
+  auto env = make();
+  const auto& spec = env->spec();
+  EXPECT_EQ(spec.observation.validate(), "") << "observation space";
+  EXPECT_TRUE(spec.observation.is_box()) << "observations must be a Box";
+  EXPECT_EQ(spec.action.validate(), "") << "action space";
+  EXPECT_GT(spec.max_episode_steps, 0) << "an episode limit must be declared";
+  if (spec.goal) {
+    EXPECT_GT(spec.goal->goal_dim, 0u);
+    EXPECT_LE(spec.goal->achieved_offset + spec.goal->goal_dim, spec.observation.dim());
+    EXPECT_LE(spec.goal->desired_offset + spec.goal->goal_dim, spec.observation.dim());
+  }
+}
+
+TEST_P(EnvConformance, reset_observation_inside_space) {
+  auto env = make();
+  std::vector<float> obs(env->spec().observation.dim());
+  for (std::uint64_t seed = 0; seed < 10; ++seed) {
+    env->reset(seed, obs);
+    EXPECT_TRUE(env->spec().observation.contains(obs)) << "reset(seed " << seed << ") observation outside "
+                                                       << env->spec().observation.describe();
+  }
+}
+
+TEST_P(EnvConformance, step_observations_inside_space_and_rewards_finite) {
+  auto env = make();
+  const auto& spec = env->spec();
+  std::vector<float> obs(spec.observation.dim()), act(spec.action.dim());
+  Rng rng(7);
+  env->reset(3, obs);
+  for (int t = 0; t < 300; ++t) {
+    random_action(spec.action, rng, act);
+    const StepResult r = env->step(act, obs);
+    ASSERT_TRUE(std::isfinite(r.reward)) << "reward at step " << t << " is " << r.reward;
+    ASSERT_TRUE(spec.observation.contains(obs)) << "observation at step " << t << " outside "
+                                                << spec.observation.describe();
+    if (!std::isnan(r.is_success)) {
+      ASSERT_TRUE(r.is_success == 0.0f || r.is_success == 1.0f);
+    }
+    if (r.terminated || r.truncated) env->reset(std::nullopt, obs);
+  }
+}
+
+TEST_P(EnvConformance, same_seed_gives_same_rollout) {
+  auto a = make();
+  auto b = make();
+  const int steps = std::min(2 * a->spec().max_episode_steps + 5, 400);
+  EXPECT_EQ(rollout(*a, 42, steps), rollout(*b, 42, steps)) << "two instances, same seed";
+  EXPECT_EQ(rollout(*a, 42, steps), rollout(*a, 42, steps)) << "one instance reset twice with the same seed";
+}
+
+TEST_P(EnvConformance, another_seed_changes_rollout) {
+  auto env = make();
+  const int steps = std::min(2 * env->spec().max_episode_steps + 5, 400);
+  const auto first = rollout(*env, 1, steps);
+  bool differs = false;
+  for (std::uint64_t seed = 2; seed < 6 && !differs; ++seed) differs = rollout(*env, seed, steps) != first;
+  EXPECT_TRUE(differs) << "seeds 1 to 5 all gave the same rollout";
+}
+
+TEST_P(EnvConformance, step_before_reset_is_an_error) {
+  auto env = make();
+  std::vector<float> obs(env->spec().observation.dim()), act(env->spec().action.dim(), 0.0f);
+  if (env->spec().action.is_box())
+    for (std::size_t i = 0; i < act.size(); ++i)
+      act[i] = 0.5f * (env->spec().action.low()[i] + env->spec().action.high()[i]);
+  EXPECT_THROW(env->step(act, obs), EnvUsageError);
+}
+
+TEST_P(EnvConformance, wrong_action_size_is_an_error) {
+  auto env = make();
+  std::vector<float> obs(env->spec().observation.dim()), act(env->spec().action.dim() + 1, 0.0f);
+  env->reset(0, obs);
+  EXPECT_THROW(env->step(act, obs), EnvUsageError);
+}
+
+TEST_P(EnvConformance, truncates_at_the_limit) {
+  auto env = make();
+  const auto& spec = env->spec();
+  std::vector<float> obs(spec.observation.dim()), act(spec.action.dim());
+  Rng rng(11);
+  // run episodes with random actions: each must end by the limit, and one that has not
+  // terminated by then must be truncated exactly there
+  for (int episode = 0; episode < 3; ++episode) {
+    env->reset(100 + episode, obs);
+    int t = 0;
+    StepResult r;
+    do {
+      random_action(spec.action, rng, act);
+      r = env->step(act, obs);
+      ++t;
+      ASSERT_LE(t, spec.max_episode_steps) << "episode ran past max_episode_steps";
+    } while (!r.terminated && !r.truncated);
+    if (r.truncated && !r.terminated) {
+      EXPECT_EQ(t, spec.max_episode_steps) << "truncated before the limit";
+    }
+    if (t == spec.max_episode_steps) {
+      EXPECT_TRUE(r.truncated || r.terminated);
+    }
+    EXPECT_THROW(env->step(act, obs), EnvUsageError) << "step after the episode ended";
+  }
+}
+
+TEST_P(EnvConformance, goal_reward_matches_step) {
+  auto env = make();
+  const auto& spec = env->spec();
+  if (!spec.goal) GTEST_SKIP() << "not a goal environment";
+  std::vector<float> obs(spec.observation.dim()), act(spec.action.dim());
+  Rng rng(5);
+  env->reset(9, obs);
+  for (int t = 0; t < 20; ++t) {
+    random_action(spec.action, rng, act);
+    const StepResult r = env->step(act, obs);
+    const auto& g = *spec.goal;
+    const float again = env->compute_reward(std::span<const float>(obs).subspan(g.achieved_offset, g.goal_dim),
+                                            std::span<const float>(obs).subspan(g.desired_offset, g.goal_dim));
+    EXPECT_FLOAT_EQ(again, r.reward) << "compute_reward differs from step's reward at step " << t;
+    if (r.terminated || r.truncated) break;
+  }
+}
+
+std::string case_name(const ::testing::TestParamInfo<EnvCase>& info) {
+  std::string s;
+  for (char c : info.param.name) s += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+  return s + "_" + std::to_string(info.index);
+}
+
+}  // namespace
+
+GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(EnvConformance);
+INSTANTIATE_TEST_SUITE_P(Env, EnvConformance, ::testing::ValuesIn(env_cases()), case_name);
+
+}  // namespace xplore::testing

@@ -1,0 +1,131 @@
+// The Explorer conformance suite: actors, batches, determinism and save/load.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "xplore/testing/conformance.h"
+
+namespace xplore::testing {
+namespace {
+
+// A small world for an explorer: its actors' streams filled with random transitions,
+// driven for a number of iterations the way the trainer drives it.
+struct World {
+  ExplorerRig rig;
+  std::vector<std::unique_ptr<ReplayBuffer>> streams;
+  std::vector<ReplayBuffer*> views;
+  Batch batch;
+  Rng data;
+
+  World(const ExplorerCase& c, std::uint64_t seed) : rig(c.make(seed)), data(seed + 1000) {
+    const auto& spec = c.spec;
+    const int actors = rig.explorer->num_actors();
+    for (int i = 0; i < actors; ++i) {
+      streams.push_back(std::make_unique<ReplayBuffer>(1000, spec.observation.dim(), spec.action.dim()));
+      views.push_back(streams.back().get());
+    }
+    batch.resize(c.batch_size, spec.observation.dim(), spec.action.dim());
+  }
+
+  // Each actor acts on a random observation; the transition goes to its stream, then
+  // the learner and explorer train. Returns everything observable, flattened.
+  std::vector<float> drive(const EnvSpec& spec, int iterations) {
+    std::vector<float> trace;
+    Batch one(1, spec.observation.dim(), spec.action.dim());
+    std::vector<float> action(spec.action.dim());
+    for (int it = 0; it < iterations; ++it) {
+      for (int a = 0; a < static_cast<int>(streams.size()); ++a) {
+        fill_random_batch(spec, data, one);
+        rig.explorer->act(a, one.obs(0), action);
+        trace.insert(trace.end(), action.begin(), action.end());
+        const bool term = one.terminated()[0] > 0.5f;
+        streams[a]->add(one.obs(0), action, one.reward()[0], one.next_obs(0), term);
+        TransitionView t{one.obs(0), action, one.reward()[0], one.next_obs(0), term, false};
+        rig.explorer->observe(a, t);
+      }
+      rig.explorer->make_batch(views, batch);
+      trace.insert(trace.end(), batch.reward().begin(), batch.reward().end());
+      trace.insert(trace.end(), batch.action_data(), batch.action_data() + batch.size() * batch.act_dim());
+      rig.learner->update(batch);
+      rig.explorer->update(views);
+    }
+    return trace;
+  }
+};
+
+class ExplorerConformance : public ::testing::TestWithParam<ExplorerCase> {};
+
+TEST_P(ExplorerConformance, actors_declared_and_actions_inside_space) {
+  World w(GetParam(), 1);
+  ASSERT_GE(w.rig.explorer->num_actors(), 1);
+  const auto& spec = GetParam().spec;
+  std::vector<float> action(spec.action.dim());
+  Batch probe(20, spec.observation.dim(), spec.action.dim());
+  Rng rng(4);
+  fill_random_batch(spec, rng, probe);
+  w.drive(spec, 5);
+  for (int a = 0; a < w.rig.explorer->num_actors(); ++a)
+    for (std::size_t i = 0; i < probe.size(); ++i) {
+      w.rig.explorer->act(a, probe.obs(i), action);
+      ASSERT_TRUE(spec.action.contains(action)) << "actor " << a << " gave an action outside "
+                                                << spec.action.describe();
+    }
+  const auto policies = w.rig.explorer->eval_policies();
+  for (int p = 0; p < static_cast<int>(policies.size()); ++p) {
+    w.rig.explorer->eval_act(p, probe.obs(0), action);
+    EXPECT_TRUE(spec.action.contains(action)) << "eval policy " << policies[p];
+  }
+}
+
+TEST_P(ExplorerConformance, batches_full_and_rewards_finite) {
+  World w(GetParam(), 2);
+  w.drive(GetParam().spec, 10);
+  for (float r : w.batch.reward()) ASSERT_TRUE(std::isfinite(r)) << "shaped reward not finite";
+  for (float t : w.batch.terminated()) ASSERT_TRUE(t == 0.0f || t == 1.0f);
+  Metrics m;
+  w.rig.explorer->report(m);
+  for (const auto& [name, value] : m.values()) EXPECT_TRUE(std::isfinite(value)) << "metric " << name;
+}
+
+TEST_P(ExplorerConformance, deterministic_for_a_seed) {
+  World a(GetParam(), 3), b(GetParam(), 3);
+  EXPECT_EQ(a.drive(GetParam().spec, 8), b.drive(GetParam().spec, 8));
+}
+
+TEST_P(ExplorerConformance, save_then_load_round_trip) {
+  World original(GetParam(), 4);
+  original.drive(GetParam().spec, 6);
+  ArchiveWriter w;
+  auto explorer_out = w.scope("explorer");
+  auto learner_out = w.scope("learner");
+  original.rig.explorer->save(explorer_out);
+  original.rig.learner->save(learner_out);
+  for (std::size_t i = 0; i < original.streams.size(); ++i) {
+    auto stream_out = w.scope("stream" + std::to_string(i));
+    original.streams[i]->save(stream_out);
+  }
+  const auto bytes = w.serialize();
+
+  World restored(GetParam(), 5);  // another seed: the state must come from the archive
+  const auto reader = ArchiveReader::parse(bytes);
+  restored.rig.explorer->load(reader.scope("explorer"));
+  restored.rig.learner->load(reader.scope("learner"));
+  for (std::size_t i = 0; i < restored.streams.size(); ++i) restored.streams[i]->load(reader.scope("stream" + std::to_string(i)));
+  restored.data = original.data;
+  EXPECT_EQ(original.drive(GetParam().spec, 6), restored.drive(GetParam().spec, 6)) << "behaviour after load differs";
+}
+
+std::string case_name(const ::testing::TestParamInfo<ExplorerCase>& info) {
+  std::string s;
+  for (char c : info.param.name) s += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+  return s + "_" + std::to_string(info.index);
+}
+
+}  // namespace
+
+GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(ExplorerConformance);
+INSTANTIATE_TEST_SUITE_P(Explorer, ExplorerConformance, ::testing::ValuesIn(explorer_cases()), case_name);
+
+}  // namespace xplore::testing

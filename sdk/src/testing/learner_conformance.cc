@@ -1,0 +1,128 @@
+// The Learner conformance suite: valid actions, finite updates, determinism, save/load.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "xplore/testing/conformance.h"
+
+namespace xplore::testing {
+namespace {
+
+constexpr std::size_t kBatch = 32;
+
+class LearnerConformance : public ::testing::TestWithParam<LearnerCase> {
+ protected:
+  const EnvSpec& spec() const { return GetParam().spec; }
+
+  Batch random_batch(std::uint64_t seed) const {
+    Batch b(kBatch, spec().observation.dim(), spec().action.dim());
+    Rng rng(seed);
+    fill_random_batch(spec(), rng, b);
+    return b;
+  }
+
+  // Actions (greedy and behaviour) for a fixed set of observations, flattened.
+  std::vector<float> actions(Learner& l) const {
+    Batch probe = random_batch(99);
+    std::vector<float> out, a(spec().action.dim());
+    for (std::size_t i = 0; i < 8; ++i) {
+      l.act(probe.obs(i), ActMode::greedy, a);
+      out.insert(out.end(), a.begin(), a.end());
+      l.act(probe.obs(i), ActMode::behaviour, a);
+      out.insert(out.end(), a.begin(), a.end());
+    }
+    return out;
+  }
+
+  std::vector<float> td(Learner& l) const {
+    Batch probe = random_batch(77);
+    std::vector<float> out(probe.size());
+    l.td_error(probe, out);
+    return out;
+  }
+
+  static void train(Learner& l, const std::vector<Batch>& batches) {
+    for (const auto& b : batches) l.update(b);
+  }
+
+  std::vector<Batch> batches(std::uint64_t first_seed, int n) const {
+    std::vector<Batch> v;
+    for (int i = 0; i < n; ++i) v.push_back(random_batch(first_seed + i));
+    return v;
+  }
+};
+
+TEST_P(LearnerConformance, actions_inside_action_space) {
+  auto l = GetParam().make(1);
+  train(*l, batches(10, 5));
+  Batch probe = random_batch(3);
+  std::vector<float> a(spec().action.dim());
+  for (std::size_t i = 0; i < probe.size(); ++i) {
+    for (ActMode mode : {ActMode::greedy, ActMode::behaviour}) {
+      l->act(probe.obs(i), mode, a);
+      ASSERT_TRUE(spec().action.contains(a)) << "action outside " << spec().action.describe();
+    }
+  }
+}
+
+TEST_P(LearnerConformance, updates_and_td_errors_finite_on_random_batches) {
+  auto l = GetParam().make(2);
+  for (const auto& b : batches(20, 20)) {
+    l->update(b);
+    std::vector<float> delta(b.size());
+    l->td_error(b, delta);
+    for (float d : delta) ASSERT_TRUE(std::isfinite(d)) << "td_error not finite";
+  }
+  Metrics m;
+  l->report(m);
+  for (const auto& [name, value] : m.values()) EXPECT_TRUE(std::isfinite(value)) << "metric " << name;
+}
+
+TEST_P(LearnerConformance, deterministic_for_a_seed) {
+  auto a = GetParam().make(5);
+  auto b = GetParam().make(5);
+  const auto data = batches(30, 6);
+  train(*a, data);
+  train(*b, data);
+  EXPECT_EQ(actions(*a), actions(*b));
+  EXPECT_EQ(td(*a), td(*b));
+}
+
+TEST_P(LearnerConformance, another_seed_changes_the_networks) {
+  auto a = GetParam().make(5);
+  auto b = GetParam().make(6);
+  EXPECT_NE(td(*a), td(*b)) << "seeds 5 and 6 gave identical td errors";
+}
+
+TEST_P(LearnerConformance, save_then_load_round_trip) {
+  auto original = GetParam().make(7);
+  train(*original, batches(40, 5));
+  ArchiveWriter w;
+  original->save(w);
+  const auto bytes = w.serialize();
+
+  auto restored = GetParam().make(8);  // another seed: everything must come from the archive
+  restored->load(ArchiveReader::parse(bytes));
+  EXPECT_EQ(actions(*original), actions(*restored)) << "actions differ right after load";
+  EXPECT_EQ(td(*original), td(*restored)) << "td errors differ right after load";
+
+  const auto more = batches(60, 4);
+  train(*original, more);
+  train(*restored, more);
+  EXPECT_EQ(actions(*original), actions(*restored)) << "actions differ after further training";
+  EXPECT_EQ(td(*original), td(*restored)) << "td errors differ after further training";
+}
+
+std::string case_name(const ::testing::TestParamInfo<LearnerCase>& info) {
+  std::string s;
+  for (char c : info.param.name) s += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+  return s + "_" + std::to_string(info.index);
+}
+
+}  // namespace
+
+GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(LearnerConformance);
+INSTANTIATE_TEST_SUITE_P(Learner, LearnerConformance, ::testing::ValuesIn(learner_cases()), case_name);
+
+}  // namespace xplore::testing

@@ -1,0 +1,15 @@
+# The test suite: unit tests, loader fixtures, conformance, CLI and learning checks.
+include(GoogleTest)
+
+# unit tests of the SDK and of first-party components, linked directly against sources
+file(GLOB unit_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cc)
+foreach(src ${unit_sources})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE xplore_sdk GTest::gtest GTest::gtest_main Eigen3::Eigen)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/plugins)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endforeach()
+
+add_subdirectory(loader)
+add_subdirectory(cli)
