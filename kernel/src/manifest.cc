@@ -47,7 +47,9 @@ void merge_into(toml::table& base, const toml::table& top) {
     if (existing && existing->is_table() && v.is_table()) {
       merge_into(*existing->as_table(), *v.as_table());
     } else {
-      base.insert_or_assign(k, v);
+      // erase first so the key (and its source position) comes from `top`
+      base.erase(k);
+      base.insert(k, v);
     }
   }
 }
@@ -122,7 +124,10 @@ void apply_override(toml::table& root, const std::string& text) {
     if (!n->is_table()) throw ManifestError(source + ": '" + parts[i] + "' is not a table");
     t = n->as_table();
   }
-  t->insert_or_assign(parts.back(), *parsed.get("v"));
+  // the key carries the override's text as its source, so errors name the override
+  const toml::key key(parts.back(), parsed.begin()->first.source());
+  t->erase(parts.back());
+  t->insert(key, *parsed.get("v"));
 }
 
 ParamValue to_value(const toml::node& n, const std::string& key);
@@ -155,11 +160,14 @@ Section read_section(const toml::table& root, const std::string& name, bool comp
   s.present = true;
   toml::table t = *node->as_table();
   if (component) {
-    auto* id = t.get("id");
+    // read the id from the original node: copies do not keep their source position
+    auto* id = node->as_table()->get("id");
     if (!id) throw ManifestError(at(node->source()) + "[" + name + "] needs an 'id' naming the component");
     if (!id->is_string()) throw ManifestError(at(id->source()) + "[" + name + "] id must be a string");
     s.id = id->as_string()->get();
-    s.id_source = ref_of(id->source());
+    // keys keep their source position through includes and merges (copied values do not)
+    for (auto&& [k, v] : *node->as_table())
+      if (k.str() == "id") s.id_source = ref_of(k.source());
     t.erase("id");
   }
   if (name == "run") t.erase("plugin_paths");

@@ -44,6 +44,8 @@ void append_pod(std::vector<std::uint8_t>& out, T v) {
 
 }  // namespace
 
+ArchiveError::~ArchiveError() = default;
+
 std::uint32_t crc32(std::span<const std::uint8_t> bytes, std::uint32_t seed) {
   static const auto table = make_crc_table();
   std::uint32_t c = ~seed;

@@ -6,6 +6,8 @@
 
 namespace xplore {
 
+ParamError::~ParamError() = default;
+
 const char* param_type_name(ParamType t) {
   switch (t) {
     case ParamType::boolean: return "boolean";

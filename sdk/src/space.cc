@@ -1,11 +1,15 @@
 // Box and Discrete spaces: construction, membership and description.
 #include "xplore/space.h"
 
+#include "xplore/env.h"
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
 namespace xplore {
+
+EnvUsageError::~EnvUsageError() = default;
 
 Space Space::box(std::vector<float> low, std::vector<float> high) {
   if (low.size() != high.size())

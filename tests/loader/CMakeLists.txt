@@ -18,6 +18,7 @@ add_fixture(wrong_toolchain)
 add_fixture(throwing_factory)
 add_fixture(throwing_registration)
 add_fixture(duplicate_id)
+add_fixture(nonconforming_env)
 
 # a file named like a plugin that is not a shared library at all
 add_custom_command(OUTPUT ${fixture_dir}/fixture_not_a_library.so

@@ -78,7 +78,7 @@ TEST_F(LoaderTest, good_plugins_still_load_beside_the_broken_ones) {
   for (const auto& p : loader.plugins()) names.push_back(p->name);
   EXPECT_NE(std::find(names.begin(), names.end(), "fixture_good"), names.end());
   EXPECT_NE(std::find(names.begin(), names.end(), "fixture_throwing_factory"), names.end());
-  EXPECT_EQ(loader.plugins().size(), 3u);  // good, duplicate_id, throwing_factory
+  EXPECT_EQ(loader.plugins().size(), 4u);  // good, duplicate_id, throwing_factory, nonconforming_env
   EXPECT_EQ(loader.failures().size(), 7u);  // six refused libraries and one duplicate id
 }
 

@@ -17,6 +17,7 @@ class Rng;
 class ArchiveError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+  ~ArchiveError() override;  // out of line: the type's identity lives in libxplore_sdk
 };
 
 // Collects entries under "scope/name" keys. Components write into the scope the kernel

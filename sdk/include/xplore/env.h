@@ -26,6 +26,10 @@ struct EnvSpec {
   Space action;
   int max_episode_steps = 0;          // the env truncates itself at this step count
   std::optional<GoalLayout> goal;     // set by goal environments only
+  // False for an env whose rollouts do not depend on the seed at all (a fixed start and
+  // deterministic dynamics); the conformance suite then skips the "another seed changes
+  // the rollout" check.
+  bool seed_sensitive = true;
 };
 
 struct StepResult {
@@ -40,6 +44,7 @@ struct StepResult {
 class EnvUsageError : public std::logic_error {
  public:
   using std::logic_error::logic_error;
+  ~EnvUsageError() override;  // out of line: the type's identity lives in libxplore_sdk
 };
 
 class Env {

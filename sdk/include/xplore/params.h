@@ -68,6 +68,7 @@ class ParamError : public std::runtime_error {
  public:
   ParamError(std::string key, const std::string& message)
       : std::runtime_error(message), key_(std::move(key)) {}
+  ~ParamError() override;  // out of line: the type's identity lives in libxplore_sdk
   const std::string& key() const { return key_; }
 
  private:

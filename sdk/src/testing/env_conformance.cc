@@ -97,6 +97,7 @@ TEST_P(EnvConformance, same_seed_gives_same_rollout) {
 
 TEST_P(EnvConformance, another_seed_changes_rollout) {
   auto env = make();
+  if (!env->spec().seed_sensitive) GTEST_SKIP() << "the env declares rollouts that do not depend on the seed";
   const int steps = std::min(2 * env->spec().max_episode_steps + 5, 400);
   const auto first = rollout(*env, 1, steps);
   bool differs = false;

@@ -50,6 +50,7 @@ class Mlp {
   // into grads() (call zero_grad() first) and, if dx is given, writes dL/dx
   // (rows x input_dim).
   void backward(const float* dy, float* dx = nullptr);
+  // Sets grads() to zero.
   void zero_grad();
 
   // Inference for grouped inputs whose first `group_dim` features are shared by
@@ -66,7 +67,10 @@ class Mlp {
   // this = (1 - tau) this + tau src (same shape).
   void soft_update_from(const Mlp& src, float tau);
 
+  // Writes the layer sizes, activations and parameters under "name/".
   void save(ArchiveWriter& out, std::string_view name) const;
+  // Reads parameters saved by save(); throws ArchiveError naming both shapes when the
+  // stored network is not this one's shape. Clears grads() and the last forward.
   void load(const ArchiveReader& in, std::string_view name);
 
  private:
@@ -78,7 +82,8 @@ class Mlp {
   std::vector<std::vector<float>> acts_;   // acts_[0] = input copy, acts_[l+1] = layer l out
   std::vector<float> delta_, delta_next_;  // backward scratch
   std::vector<float> group_pre_;           // forward_grouped scratch
-  std::vector<float> infer_a_, infer_b_;   // forward_grouped layer outputs (ping-pong)
+  std::vector<float> infer_a_, infer_b_;   // forward_grouped chunk outputs (ping-pong)
+  std::vector<float> infer_out_;           // forward_grouped result
   std::vector<float> gemm_ws_;             // packing blocks for the matrix products
 };
 

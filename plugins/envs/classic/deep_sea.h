@@ -1,0 +1,70 @@
+// classic/DeepSea-v0: bsuite's deep-exploration grid, where only always going right pays.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "episode.h"
+#include "xplore/env.h"
+#include "xplore/params.h"
+#include "xplore/rng.h"
+
+namespace xplore::classic {
+
+class DeepSea : public Env {
+ public:
+  // How the meaning of the two actions is drawn from mapping_seed.
+  enum class Mapping {
+    column,  // one draw per column: the same action means "right" on every row of a column
+    cell,    // one draw per cell, as bsuite's DeepSea does
+    fixed,   // action 1 is "right" everywhere (bsuite's randomize_actions = False)
+  };
+
+  struct Config {
+    int size = 10;
+    std::uint64_t mapping_seed = 0;
+    Mapping mapping = Mapping::column;
+    double move_cost = 0.01;  // unscaled; each move right costs move_cost / size
+    bool deterministic = true;  // false: bsuite's stochastic variant (windy rights, noisy ends)
+  };
+
+  static constexpr double kGoalReward = 1.0;
+
+  // The parameters a manifest may set for this env.
+  static ParamSchema schema();
+  // Reads a Config from parameters already validated against schema().
+  static Config config_from(const Params& p);
+
+  // Builds the env and draws its action mapping; reset seeds never change the mapping.
+  explicit DeepSea(Config config);
+
+  const EnvSpec& spec() const override { return spec_; }
+  void reset(std::optional<std::uint64_t> seed, std::span<float> observation) override;
+  StepResult step(std::span<const float> action, std::span<float> observation) override;
+
+  // The action index (0 or 1) that moves right from cell (row, column).
+  int right_action(int row, int column) const;
+  // The grid's side N.
+  int size() const { return config_.size; }
+  // The agent's row (N once the episode has ended).
+  int row() const { return row_; }
+  // The agent's column.
+  int column() const { return column_; }
+
+ private:
+  void write_observation(std::span<float> observation) const;
+
+  Config config_;
+  EnvSpec spec_;
+  std::vector<std::uint8_t> right_;  // per column or per cell, the action index meaning "right"
+  Rng rng_{0};                       // reseeded by reset; only the stochastic variant draws from it
+  EpisodeGuard episode_{"classic/DeepSea-v0"};
+  int row_ = 0;
+  int column_ = 0;
+  bool reached_goal_ = false;
+};
+
+}  // namespace xplore::classic

@@ -1,0 +1,180 @@
+// End-to-end tests of the xplore command through a real process and real files.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr together
+};
+
+Result run(const std::string& args) {
+  const std::string cmd = std::string(XPLORE_BIN) + " " + args + " 2>&1";
+  Result r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf{};
+  while (std::fgets(buf.data(), buf.size(), p)) r.output += buf.data();
+  const int status = pclose(p);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string data(const std::string& name) { return std::string(XPLORE_CLI_DATA) + "/" + name; }
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+class CliRun : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    out = fs::temp_directory_path() / ("xplore_cli_" + std::to_string(::getpid()) + "_" +
+                                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(out);
+  }
+  void TearDown() override { fs::remove_all(out); }
+  std::string output_flag() const { return " --set run.output=" + out.string(); }
+  fs::path out;
+};
+
+TEST_F(CliRun, tiny_run_writes_metrics_and_the_resolved_manifest) {
+  const auto r = run("run " + data("tiny.toml") + output_flag() + " --set learner.lr=5e-4");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const fs::path dir = out / "tiny" / "seed3";
+  const auto metrics = read(dir / "metrics.csv");
+  std::istringstream lines(metrics);
+  std::string header, row1, row2, extra;
+  std::getline(lines, header);
+  std::getline(lines, row1);
+  std::getline(lines, row2);
+  EXPECT_FALSE(std::getline(lines, extra)) << "expected one row per evaluation (2)";
+  EXPECT_EQ(header.rfind("step,env_steps,episodes,wall_time_s,steps_per_s,train_return,eval_return", 0), 0u) << header;
+  EXPECT_EQ(row1.rfind("150,150,", 0), 0u) << row1;
+  EXPECT_EQ(row2.rfind("300,300,", 0), 0u) << row2;
+
+  // the resolved manifest has every parameter, defaults included, and the override
+  const auto resolved = read(dir / "manifest.resolved.toml");
+  EXPECT_NE(resolved.find("lr = 0.0005"), std::string::npos) << resolved;
+  EXPECT_NE(resolved.find("policy_delay = 2"), std::string::npos) << "a default is missing";
+  EXPECT_NE(resolved.find("id = \"classic/Pendulum-v1\""), std::string::npos);
+  EXPECT_NE(read(dir / "log.txt").find("eval  step 300"), std::string::npos);
+}
+
+TEST_F(CliRun, resolved_manifest_reruns_to_the_same_metrics) {
+  ASSERT_EQ(run("run " + data("tiny.toml") + output_flag() + " --set trainer.progress=false").exit_code, 0);
+  const fs::path dir = out / "tiny" / "seed3";
+  const fs::path copy = out / "rerun.toml";
+  fs::copy_file(dir / "manifest.resolved.toml", copy);
+  const auto r = run("run " + copy.string() + " --set run.name=again");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // identical numbers except the wall-clock columns
+  auto strip_time = [](const std::string& csv) {
+    std::istringstream in(csv);
+    std::string line, result;
+    while (std::getline(in, line)) {
+      std::istringstream cells(line);
+      std::string cell;
+      int col = 0;
+      while (std::getline(cells, cell, ',')) {
+        if (col != 3 && col != 4) result += cell + ",";
+        ++col;
+      }
+      result += "\n";
+    }
+    return result;
+  };
+  EXPECT_EQ(strip_time(read(dir / "metrics.csv")), strip_time(read(out / "again" / "seed3" / "metrics.csv")));
+}
+
+TEST_F(CliRun, existing_run_folder_is_not_overwritten_without_force) {
+  ASSERT_EQ(run("run " + data("tiny.toml") + output_flag()).exit_code, 0);
+  const auto again = run("run " + data("tiny.toml") + output_flag());
+  EXPECT_EQ(again.exit_code, 1);
+  EXPECT_NE(again.output.find("already holds a run"), std::string::npos) << again.output;
+  EXPECT_EQ(run("run " + data("tiny.toml") + output_flag() + " --force").exit_code, 0);
+}
+
+struct BadManifest {
+  const char* file;
+  const char* location;  // file:line:column (or file) the error must name
+  const char* message;   // what the error must say
+};
+
+void PrintTo(const BadManifest& c, std::ostream* os) { *os << c.file; }
+
+class CliBadManifest : public CliRun, public ::testing::WithParamInterface<BadManifest> {};
+
+TEST_P(CliBadManifest, gives_one_clear_error_exit_2_and_no_run_folder) {
+  const auto& c = GetParam();
+  const auto r = run("run " + data(c.file) + output_flag());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(c.location), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(c.message), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out)) << "a run folder was created for a bad manifest";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Corpus, CliBadManifest,
+    ::testing::Values(
+        BadManifest{"unknown_key.toml", "unknown_key.toml:5:1", "unknown key 'lrr' in [learner] (td3_cem-v1) (did you mean 'lr'?)"},
+        BadManifest{"unknown_id.toml", "unknown_id.toml:4:1", "unknown explorer id 'epsilon_greedy-v2' (did you mean 'epsilon_greedy-v1'?)"},
+        BadManifest{"out_of_range.toml", "out_of_range.toml:5:1", "'gamma' = 1.5 is out of range; expected a value in [0, 1]"},
+        BadManifest{"wrong_type.toml", "wrong_type.toml:4:1", "'batch_size' expects a integer, found a string"},
+        BadManifest{"syntax_error.toml", "syntax_error.toml:2:", "TOML syntax error"},
+        BadManifest{"cycle_a.toml", "cycle_a.toml", "include cycle"},
+        BadManifest{"no_such_file.toml", "no_such_file.toml", "manifest not found"}),
+    [](const auto& info) {
+      std::string s = info.param.file;
+      return s.substr(0, s.find('.'));
+    });
+
+TEST_F(CliRun, bad_override_names_the_override) {
+  const auto r = run("run " + data("tiny.toml") + output_flag() + " --set learner.gama=0.9");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("--set learner.gama=0.9: unknown key 'gama'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("did you mean 'gamma'?"), std::string::npos) << r.output;
+}
+
+TEST(Cli, plugins_lists_components_with_parameters_and_failures) {
+  const auto r = run(std::string("plugins --plugin-path ") + XPLORE_FIXTURE_DIR);
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* s : {"classic/Pendulum-v1", "classic/MountainCarContinuous-v0", "classic/DeepSea-v0", "td3_cem-v1",
+                        "epsilon_greedy-v1", "cem_samples", "= 64", "fixture_wrong_abi.so", "handshake refused"})
+    EXPECT_NE(r.output.find(s), std::string::npos) << "missing '" << s << "' in\n" << r.output;
+}
+
+TEST(Cli, check_fails_a_nonconforming_env_with_a_readable_report) {
+  const auto r = run(std::string("check ") + XPLORE_FIXTURE_DIR + "/fixture_nonconforming_env.so");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("FAIL  fixture/Leaky-v0"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("step_before_reset_is_an_error"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("PASS  fixture/Leaky-v0"), std::string::npos) << "some checks should still pass\n" << r.output;
+}
+
+TEST(Cli, check_of_an_unknown_id_suggests_one) {
+  const auto r = run("check classic/Pendulum-v2");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("did you mean 'classic/Pendulum-v1'?"), std::string::npos) << r.output;
+}
+
+TEST(Cli, unknown_command_is_a_usage_error) {
+  const auto r = run("frobnicate");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("unknown command 'frobnicate'"), std::string::npos);
+}
+
+}  // namespace

@@ -1,0 +1,171 @@
+// CEM: finds the top of concave quadratics, gets better with iterations, is deterministic
+// for a seed, and answers with the best candidate it scored.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "xplore/nn/cem.h"
+#include "xplore/rng.h"
+
+namespace xplore::nn {
+namespace {
+
+constexpr int kDim = 4;
+
+// one target per group inside (-1, 1)^4
+std::vector<float> make_targets(int groups, std::uint64_t seed) {
+  Rng rng(seed);
+  std::vector<float> t(static_cast<std::size_t>(groups) * kDim);
+  for (float& v : t) v = rng.uniform(-0.8f, 0.8f);
+  return t;
+}
+
+// score = -sum_d w_d (a_d - t_d)^2, a concave quadratic per group
+CemScoreFn quadratic(const std::vector<float>& targets, int samples) {
+  return [&targets, samples](const float* cand, int rows, float* scores) {
+    for (int r = 0; r < rows; ++r) {
+      const float* t = targets.data() + (r / samples) * kDim;
+      float s = 0.0f;
+      for (int d = 0; d < kDim; ++d) {
+        const float diff = cand[r * kDim + d] - t[d];
+        s -= (1.0f + d) * diff * diff;
+      }
+      scores[r] = s;
+    }
+  };
+}
+
+double mean_distance(const std::vector<float>& a, const std::vector<float>& b, int groups) {
+  double total = 0.0;
+  for (int g = 0; g < groups; ++g) {
+    double sq = 0.0;
+    for (int d = 0; d < kDim; ++d) {
+      const double diff = a[g * kDim + d] - b[g * kDim + d];
+      sq += diff * diff;
+    }
+    total += std::sqrt(sq);
+  }
+  return total / groups;
+}
+
+TEST(Cem, FindsTheMaximumOfAConcaveQuadratic) {
+  constexpr int kGroups = 8;
+  const CemConfig config{64, 6, 6, 1.0f};
+  Cem cem(kDim, config);
+  const std::vector<float> targets = make_targets(kGroups, 11);
+  std::vector<float> out(kGroups * kDim);
+  Rng rng(1);
+  cem.maximize(kGroups, rng, quadratic(targets, config.samples), out.data());
+  for (int g = 0; g < kGroups; ++g)
+    for (int d = 0; d < kDim; ++d)
+      EXPECT_NEAR(out[g * kDim + d], targets[g * kDim + d], 0.05) << "group " << g << " dim " << d;
+}
+
+TEST(Cem, ImprovesWithIterations) {
+  constexpr int kGroups = 64;
+  const std::vector<float> targets = make_targets(kGroups, 5);
+  std::vector<double> distance;
+  for (int iterations : {1, 2, 4, 8}) {
+    const CemConfig config{64, 6, iterations, 1.0f};
+    Cem cem(kDim, config);
+    std::vector<float> out(kGroups * kDim);
+    Rng rng(2);
+    cem.maximize(kGroups, rng, quadratic(targets, config.samples), out.data());
+    distance.push_back(mean_distance(out, targets, kGroups));
+  }
+  for (std::size_t i = 1; i < distance.size(); ++i)
+    EXPECT_LT(distance[i], distance[i - 1]) << "iterations step " << i;
+  EXPECT_LT(distance.back(), 0.25 * distance.front());
+}
+
+TEST(Cem, DeterministicForASeed) {
+  constexpr int kGroups = 5;
+  const CemConfig config{32, 4, 3, 1.0f};
+  const std::vector<float> targets = make_targets(kGroups, 9);
+  auto solve = [&](std::uint64_t seed) {
+    Cem cem(kDim, config);
+    std::vector<float> out(kGroups * kDim);
+    Rng rng(seed);
+    cem.maximize(kGroups, rng, quadratic(targets, config.samples), out.data());
+    return out;
+  };
+  EXPECT_EQ(solve(4), solve(4));
+  EXPECT_NE(solve(4), solve(5));
+
+  // reusing one solver gives the same answers as a fresh one
+  Cem cem(kDim, config);
+  std::vector<float> out(kGroups * kDim);
+  Rng rng(4);
+  cem.maximize(2, rng, quadratic(targets, config.samples), out.data());
+  rng = Rng(4);
+  cem.maximize(kGroups, rng, quadratic(targets, config.samples), out.data());
+  EXPECT_EQ(out, solve(4));
+}
+
+TEST(Cem, ScoresOncePerIterationAndAnswersWithTheBestSeen) {
+  constexpr int kGroups = 3;
+  const CemConfig config{16, 3, 4, 1.0f};
+  const std::vector<float> targets = make_targets(kGroups, 2);
+  const CemScoreFn inner = quadratic(targets, config.samples);
+
+  // later iterations are handicapped, so the answer must be remembered from the first;
+  // the score function records the best candidate it has seen per group
+  for (float handicap : {0.0f, 10.0f}) {
+    SCOPED_TRACE("handicap " + std::to_string(handicap));
+    int calls = 0;
+    bool in_range = true;
+    std::vector<float> best(kGroups, -std::numeric_limits<float>::infinity());
+    std::vector<float> best_action(kGroups * kDim);
+    CemScoreFn score = [&](const float* cand, int rows, float* scores) {
+      EXPECT_EQ(rows, kGroups * config.samples);
+      inner(cand, rows, scores);
+      for (int r = 0; r < rows; ++r) {
+        scores[r] -= handicap * static_cast<float>(calls);
+        const int g = r / config.samples;
+        if (scores[r] > best[g]) {
+          best[g] = scores[r];
+          std::copy_n(cand + r * kDim, kDim, best_action.data() + g * kDim);
+        }
+        for (int d = 0; d < kDim; ++d) in_range = in_range && std::abs(cand[r * kDim + d]) <= 1.0f;
+      }
+      ++calls;
+    };
+    Cem cem(kDim, config);
+    std::vector<float> out(kGroups * kDim);
+    Rng rng(8);
+    cem.maximize(kGroups, rng, score, out.data());
+    EXPECT_EQ(calls, config.iterations);
+    EXPECT_TRUE(in_range);
+    EXPECT_EQ(out, best_action);
+  }
+}
+
+TEST(Cem, NanScoresNeverWin) {
+  const CemConfig config{8, 2, 2, 1.0f};
+  Cem cem(1, config);
+  float out = 0.0f;
+  Rng rng(1);
+  // every even row scores NaN, odd rows score their action
+  cem.maximize(
+      1, rng,
+      [](const float* cand, int rows, float* scores) {
+        for (int r = 0; r < rows; ++r)
+          scores[r] = (r % 2 == 0) ? std::numeric_limits<float>::quiet_NaN() : cand[r];
+      },
+      &out);
+  EXPECT_FALSE(std::isnan(out));
+  EXPECT_GT(out, -1.0f);
+}
+
+TEST(Cem, RejectsBadConfigs) {
+  EXPECT_THROW(Cem(0, CemConfig{}), std::invalid_argument);
+  EXPECT_THROW(Cem(2, CemConfig{4, 5, 1, 1.0f}), std::invalid_argument);
+  EXPECT_THROW(Cem(2, CemConfig{4, 0, 1, 1.0f}), std::invalid_argument);
+  EXPECT_THROW(Cem(2, CemConfig{4, 2, 0, 1.0f}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace xplore::nn

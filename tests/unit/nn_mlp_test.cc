@@ -1,0 +1,463 @@
+// Mlp: forward against a double-precision reference, backward against finite differences,
+// grouped inference, a small regression fit, target updates, checkpoints, and no heap
+// allocation once the layers (and the optimisers, CEM and running stats) are warm.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "xplore/archive.h"
+#include "xplore/nn/cem.h"
+#include "xplore/nn/mlp.h"
+#include "xplore/nn/optim.h"
+#include "xplore/rng.h"
+#include "xplore/stats.h"
+
+// count heap allocations by interposing glibc's malloc (operator new comes through it, and
+// so do Eigen's aligned allocations); sanitizer builds keep their own malloc
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || \
+    __has_feature(memory_sanitizer)
+#define XPLORE_SANITIZED 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define XPLORE_SANITIZED 1
+#endif
+#if defined(__GLIBC__) && !defined(XPLORE_SANITIZED)
+#define XPLORE_COUNT_MALLOC 1
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+void note_allocation() {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+}
+}  // namespace
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t count, std::size_t size);
+void* __libc_realloc(void* p, std::size_t size);
+void* malloc(std::size_t size) noexcept {
+  note_allocation();
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t count, std::size_t size) noexcept {
+  note_allocation();
+  return __libc_calloc(count, size);
+}
+void* realloc(void* p, std::size_t size) noexcept {
+  note_allocation();
+  return __libc_realloc(p, size);
+}
+}
+#endif
+
+namespace xplore::nn {
+namespace {
+
+double activate(Activation a, double x) {
+  switch (a) {
+    case Activation::identity:
+      return x;
+    case Activation::relu:
+      return x > 0.0 ? x : 0.0;
+    case Activation::tanh:
+      return std::tanh(x);
+    case Activation::sigmoid:
+      return 1.0 / (1.0 + std::exp(-x));
+  }
+  return x;
+}
+
+// forward in double straight from the parameter buffer: W_l is out x in row-major, then b_l
+std::vector<double> reference_forward(const Mlp& net, Activation hidden, Activation output,
+                                      const std::vector<double>& x, int rows) {
+  const std::vector<int>& sizes = net.sizes();
+  std::span<const float> p = net.params();
+  std::vector<double> cur = x;
+  std::size_t offset = 0;
+  for (std::size_t l = 0; l + 1 < sizes.size(); ++l) {
+    const int in = sizes[l], out = sizes[l + 1];
+    const std::size_t w = offset, b = offset + static_cast<std::size_t>(in) * out;
+    std::vector<double> next(static_cast<std::size_t>(rows) * out);
+    for (int r = 0; r < rows; ++r)
+      for (int o = 0; o < out; ++o) {
+        double s = p[b + o];
+        for (int i = 0; i < in; ++i) s += p[w + o * in + i] * cur[r * in + i];
+        next[r * out + o] = activate(l + 2 == sizes.size() ? output : hidden, s);
+      }
+    offset = b + out;
+    cur = std::move(next);
+  }
+  return cur;
+}
+
+double weighted_sum(const std::vector<double>& y, const std::vector<float>& c) {
+  double s = 0.0;
+  for (std::size_t i = 0; i < y.size(); ++i) s += y[i] * c[i];
+  return s;
+}
+
+std::vector<float> random_vector(std::size_t n, Rng& rng, float scale = 1.0f) {
+  std::vector<float> v(n);
+  for (float& x : v) x = scale * rng.uniform(-1.0f, 1.0f);
+  return v;
+}
+
+const char* name(Activation a) {
+  switch (a) {
+    case Activation::identity:
+      return "identity";
+    case Activation::relu:
+      return "relu";
+    case Activation::tanh:
+      return "tanh";
+    case Activation::sigmoid:
+      return "sigmoid";
+  }
+  return "?";
+}
+
+TEST(Mlp, LayoutIsOutByInRowMajorThenBias) {
+  Mlp net({2, 3}, Activation::relu, Activation::identity);
+  EXPECT_EQ(net.num_params(), 9u);
+  const float w[6] = {1, 2, 3, 4, 5, 6};
+  std::copy_n(w, 6, net.weight(0).begin());
+  net.bias(0)[0] = 0.1f;
+  net.bias(0)[1] = 0.2f;
+  net.bias(0)[2] = 0.3f;
+  EXPECT_EQ(net.params()[6], 0.1f);  // bias right after the weight
+  const float x[2] = {1.0f, -1.0f};
+  std::span<const float> y = net.forward(x, 1);
+  ASSERT_EQ(y.size(), 3u);
+  EXPECT_FLOAT_EQ(y[0], -0.9f);
+  EXPECT_FLOAT_EQ(y[1], -0.8f);
+  EXPECT_FLOAT_EQ(y[2], -0.7f);
+}
+
+TEST(Mlp, InitIsDeterministicAndBounded) {
+  Mlp a({5, 8, 3}, Activation::relu), b({5, 8, 3}, Activation::relu),
+      c({5, 8, 3}, Activation::relu);
+  Rng r1(42), r2(42), r3(43);
+  a.init(r1);
+  b.init(r2);
+  c.init(r3);
+  EXPECT_TRUE(std::equal(a.params().begin(), a.params().end(), b.params().begin()));
+  EXPECT_FALSE(std::equal(a.params().begin(), a.params().end(), c.params().begin()));
+  const float bound0 = 1.0f / std::sqrt(5.0f), bound1 = 1.0f / std::sqrt(8.0f);
+  for (float w : a.weight(0)) EXPECT_LE(std::abs(w), bound0);
+  for (float w : a.bias(0)) EXPECT_LE(std::abs(w), bound0);
+  for (float w : a.weight(1)) EXPECT_LE(std::abs(w), bound1);
+  for (float w : a.bias(1)) EXPECT_LE(std::abs(w), bound1);
+  // the second layer's bound is tighter; some first-layer weight should exceed it
+  float widest = 0.0f;
+  for (float w : a.weight(0)) widest = std::max(widest, std::abs(w));
+  EXPECT_GT(widest, bound1);
+}
+
+TEST(Mlp, RejectsBadShapes) {
+  EXPECT_THROW(Mlp({4}, Activation::relu), std::invalid_argument);
+  EXPECT_THROW(Mlp({4, 0, 1}, Activation::relu), std::invalid_argument);
+  Mlp net({2, 2}, Activation::relu);
+  EXPECT_THROW(net.backward(nullptr), std::logic_error);  // no forward yet
+}
+
+// backward's parameter and input gradients against central differences of a double
+// reference forward, for every hidden activation and two output activations
+TEST(Mlp, BackwardMatchesFiniteDifferences) {
+  const Activation all[] = {Activation::identity, Activation::relu, Activation::tanh,
+                            Activation::sigmoid};
+  constexpr int kRows = 4;
+  for (Activation hidden : all) {
+    for (Activation output : {Activation::identity, hidden}) {
+      SCOPED_TRACE(std::string("hidden ") + name(hidden) + ", output " + name(output));
+      Mlp net({3, 7, 5, 2}, hidden, output);
+      Rng rng(100 + static_cast<int>(hidden) * 10 + static_cast<int>(output));
+      net.init(rng);
+      const std::vector<float> x = random_vector(kRows * 3, rng, 2.0f);
+      const std::vector<float> c = random_vector(kRows * 2, rng);  // L = sum c * y
+      std::vector<double> xd(x.begin(), x.end());
+
+      // forward agrees with the reference
+      std::span<const float> y = net.forward(x.data(), kRows);
+      const std::vector<double> ref = reference_forward(net, hidden, output, xd, kRows);
+      for (std::size_t i = 0; i < ref.size(); ++i) ASSERT_NEAR(y[i], ref[i], 1e-5);
+
+      net.zero_grad();
+      std::vector<float> dx(x.size());
+      net.backward(c.data(), dx.data());
+
+      // parameters: nudge the float parameter, difference in double
+      constexpr double kStep = 1e-3;
+      for (std::size_t i = 0; i < net.num_params(); ++i) {
+        const float saved = net.params()[i];
+        net.params()[i] = saved + static_cast<float>(kStep);
+        const double up = weighted_sum(reference_forward(net, hidden, output, xd, kRows), c);
+        net.params()[i] = saved - static_cast<float>(kStep);
+        const double down = weighted_sum(reference_forward(net, hidden, output, xd, kRows), c);
+        net.params()[i] = saved;
+        const double h = (static_cast<double>(saved + static_cast<float>(kStep)) -
+                          static_cast<double>(saved - static_cast<float>(kStep)));
+        const double numeric = (up - down) / h;
+        ASSERT_NEAR(net.grads()[i], numeric, 2e-4 + 2e-3 * std::abs(numeric)) << "param " << i;
+      }
+      // inputs
+      for (std::size_t i = 0; i < x.size(); ++i) {
+        std::vector<double> xp = xd, xm = xd;
+        xp[i] += kStep;
+        xm[i] -= kStep;
+        const double numeric =
+            (weighted_sum(reference_forward(net, hidden, output, xp, kRows), c) -
+             weighted_sum(reference_forward(net, hidden, output, xm, kRows), c)) /
+            (2 * kStep);
+        ASSERT_NEAR(dx[i], numeric, 2e-4 + 2e-3 * std::abs(numeric)) << "input " << i;
+      }
+    }
+  }
+}
+
+TEST(Mlp, BackwardAccumulatesAndZeroGradClears) {
+  Mlp net({4, 6, 3}, Activation::tanh);
+  Rng rng(3);
+  net.init(rng);
+  const std::vector<float> x = random_vector(5 * 4, rng), dy = random_vector(5 * 3, rng);
+  net.forward(x.data(), 5);
+  net.zero_grad();
+  net.backward(dy.data());
+  const std::vector<float> once(net.grads().begin(), net.grads().end());
+  net.backward(dy.data());
+  for (std::size_t i = 0; i < once.size(); ++i) EXPECT_FLOAT_EQ(net.grads()[i], 2.0f * once[i]);
+  net.zero_grad();
+  for (float g : net.grads()) EXPECT_EQ(g, 0.0f);
+}
+
+// forward_grouped over [group_x | row_x] equals forward over the concatenated rows
+void check_grouped(std::vector<int> sizes, Activation hidden, Activation output, int group_dim,
+                   int groups, int rows_per_group) {
+  SCOPED_TRACE("group_dim " + std::to_string(group_dim) + ", " + std::to_string(groups) + "x" +
+               std::to_string(rows_per_group));
+  Mlp net(sizes, hidden, output);
+  Rng rng(17);
+  net.init(rng);
+  const int in = sizes.front(), row_dim = in - group_dim, rows = groups * rows_per_group;
+  const std::vector<float> gx = random_vector(static_cast<std::size_t>(groups) * group_dim, rng);
+  const std::vector<float> rx = random_vector(static_cast<std::size_t>(rows) * row_dim, rng);
+  std::vector<float> full(static_cast<std::size_t>(rows) * in);
+  for (int r = 0; r < rows; ++r) {
+    const int g = r / rows_per_group;
+    std::copy_n(gx.data() + g * group_dim, group_dim, full.data() + r * in);
+    std::copy_n(rx.data() + r * row_dim, row_dim, full.data() + r * in + group_dim);
+  }
+  std::span<const float> plain = net.forward(full.data(), rows);
+  const std::vector<float> expected(plain.begin(), plain.end());
+  std::span<const float> grouped =
+      net.forward_grouped(gx.data(), groups, group_dim, rx.data(), rows_per_group);
+  ASSERT_EQ(grouped.size(), expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i)
+    ASSERT_NEAR(grouped[i], expected[i], 1e-5 * (1.0 + std::abs(expected[i]))) << "value " << i;
+  // the plain forward's output (and backward state) is untouched
+  EXPECT_TRUE(std::equal(plain.begin(), plain.end(), expected.begin()));
+}
+
+TEST(Mlp, ForwardGroupedEqualsForwardOnConcatenatedInputs) {
+  check_grouped({5, 16, 16, 3}, Activation::relu, Activation::identity, 3, 4, 7);
+  check_grouped({23, 64, 64, 1}, Activation::relu, Activation::identity, 17, 8, 64);
+  check_grouped({6, 9, 2}, Activation::tanh, Activation::sigmoid, 6, 3, 5);  // all shared
+  check_grouped({6, 9, 2}, Activation::tanh, Activation::tanh, 0, 3, 5);     // none shared
+  check_grouped({4, 1}, Activation::relu, Activation::tanh, 2, 1, 33);       // one layer
+  check_grouped({7, 32, 32, 1}, Activation::sigmoid, Activation::identity, 4, 1, 100);
+  // several chunks of rows, with chunk edges inside a group
+  check_grouped({7, 32, 32, 2}, Activation::relu, Activation::identity, 4, 5, 100);
+  check_grouped({4, 3}, Activation::relu, Activation::identity, 1, 3, 150);
+}
+
+TEST(Mlp, AdamFitsSine) {
+  constexpr int kPoints = 128;
+  std::vector<float> x(kPoints), target(kPoints);
+  for (int i = 0; i < kPoints; ++i) {
+    x[i] = -2.0f + 4.0f * static_cast<float>(i) / (kPoints - 1);
+    target[i] = std::sin(x[i]);
+  }
+  auto train = [&] {
+    Mlp net({1, 32, 32, 1}, Activation::tanh);
+    Rng rng(2024);
+    net.init(rng);
+    Adam adam(net.num_params(), AdamConfig{1e-2f, 0.9f, 0.999f, 1e-8f});
+    std::vector<float> dy(kPoints);
+    double mse = 0.0;
+    for (int step = 0; step < 1000; ++step) {
+      std::span<const float> y = net.forward(x.data(), kPoints);
+      mse = 0.0;
+      for (int i = 0; i < kPoints; ++i) {
+        const float e = y[i] - target[i];
+        mse += static_cast<double>(e) * e / kPoints;
+        dy[i] = 2.0f * e / kPoints;
+      }
+      net.zero_grad();
+      net.backward(dy.data());
+      adam.step(net.params(), net.grads());
+    }
+    return std::make_pair(mse, std::vector<float>(net.params().begin(), net.params().end()));
+  };
+  const auto [mse, params] = train();
+  EXPECT_LT(mse, 1e-2);
+  const auto [mse_again, params_again] = train();
+  EXPECT_EQ(mse, mse_again);
+  EXPECT_EQ(params, params_again);
+}
+
+// Eigen would run unaligned heads and tails through scalar code with other rounding; the
+// layers must give bit-identical results wherever their buffers start
+TEST(Mlp, ActivationsDoNotDependOnBufferAddresses) {
+  Rng rng(12);
+  const std::vector<float> values = random_vector(203, rng, 4.0f);
+  for (Activation act : {Activation::relu, Activation::tanh, Activation::sigmoid}) {
+    SCOPED_TRACE(name(act));
+    std::vector<float> base = values;
+    apply_activation(act, base);
+    std::vector<float> buffer(values.size() + 16);
+    for (int shift = 1; shift < 16; ++shift) {
+      std::copy(values.begin(), values.end(), buffer.begin() + shift);
+      std::span<float> view(buffer.data() + shift, values.size());
+      apply_activation(act, view);
+      EXPECT_TRUE(std::equal(base.begin(), base.end(), view.begin())) << "shift " << shift;
+    }
+  }
+}
+
+TEST(Mlp, CopyAndSoftUpdate) {
+  Mlp a({3, 4, 2}, Activation::relu), b({3, 4, 2}, Activation::relu);
+  Rng r1(1), r2(2);
+  a.init(r1);
+  b.init(r2);
+  const std::vector<float> pa(a.params().begin(), a.params().end());
+  const std::vector<float> pb(b.params().begin(), b.params().end());
+
+  a.soft_update_from(b, 0.25f);
+  for (std::size_t i = 0; i < pa.size(); ++i)
+    EXPECT_NEAR(a.params()[i], 0.75f * pa[i] + 0.25f * pb[i], 1e-7f);
+  a.soft_update_from(b, 1.0f);
+  for (std::size_t i = 0; i < pa.size(); ++i) EXPECT_EQ(a.params()[i], pb[i]);
+
+  Mlp c({3, 4, 2}, Activation::relu);
+  c.copy_from(a);
+  EXPECT_TRUE(std::equal(c.params().begin(), c.params().end(), a.params().begin()));
+  c.soft_update_from(b, 0.0f);
+  EXPECT_TRUE(std::equal(c.params().begin(), c.params().end(), pb.begin()));
+
+  Mlp other({3, 5, 2}, Activation::relu);
+  EXPECT_THROW(other.copy_from(a), std::invalid_argument);
+  EXPECT_THROW(other.soft_update_from(a, 0.5f), std::invalid_argument);
+}
+
+// a few Adam steps on a fixed regression batch
+void train_steps(Mlp& net, Adam& adam, const std::vector<float>& x, const std::vector<float>& t,
+                 int rows, int steps) {
+  std::vector<float> dy(t.size());
+  for (int s = 0; s < steps; ++s) {
+    std::span<const float> y = net.forward(x.data(), rows);
+    for (std::size_t i = 0; i < t.size(); ++i) dy[i] = y[i] - t[i];
+    net.zero_grad();
+    net.backward(dy.data());
+    adam.step(net.params(), net.grads());
+  }
+}
+
+TEST(Mlp, SaveLoadRoundTripContinuesIdentically) {
+  constexpr int kRows = 16;
+  Rng rng(9);
+  const std::vector<float> x = random_vector(kRows * 4, rng), t = random_vector(kRows * 2, rng);
+  Mlp net({4, 16, 16, 2}, Activation::relu);
+  net.init(rng);
+  Adam adam(net.num_params(), AdamConfig{});
+  train_steps(net, adam, x, t, kRows, 5);
+
+  ArchiveWriter writer;
+  net.save(writer, "critic");
+  adam.save(writer, "critic_adam");
+  const ArchiveReader reader = ArchiveReader::parse(writer.serialize());
+
+  Mlp loaded({4, 16, 16, 2}, Activation::relu);
+  Rng other(77);
+  loaded.init(other);
+  Adam loaded_adam(loaded.num_params(), AdamConfig{});
+  loaded.load(reader, "critic");
+  loaded_adam.load(reader, "critic_adam");
+
+  std::span<const float> y1 = net.forward(x.data(), kRows);
+  const std::vector<float> out1(y1.begin(), y1.end());
+  std::span<const float> y2 = loaded.forward(x.data(), kRows);
+  EXPECT_TRUE(std::equal(out1.begin(), out1.end(), y2.begin()));
+
+  train_steps(net, adam, x, t, kRows, 5);
+  train_steps(loaded, loaded_adam, x, t, kRows, 5);
+  EXPECT_TRUE(std::equal(net.params().begin(), net.params().end(), loaded.params().begin()));
+}
+
+TEST(Mlp, LoadRejectsAnotherShapeWithBothShapesInTheMessage) {
+  Mlp net({4, 16, 16, 2}, Activation::relu);
+  ArchiveWriter writer;
+  net.save(writer, "critic");
+  const ArchiveReader reader = ArchiveReader::from(writer);
+
+  Mlp smaller({4, 16, 2}, Activation::relu);
+  try {
+    smaller.load(reader, "critic");
+    FAIL() << "expected an ArchiveError";
+  } catch (const ArchiveError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("4-16-16-2"), std::string::npos) << what;
+    EXPECT_NE(what.find("4-16-2"), std::string::npos) << what;
+    EXPECT_NE(what.find("critic"), std::string::npos) << what;
+  }
+  Mlp other_activation({4, 16, 16, 2}, Activation::tanh);
+  EXPECT_THROW(other_activation.load(reader, "critic"), ArchiveError);
+  EXPECT_THROW(net.load(reader, "actor"), ArchiveError);
+}
+
+#if defined(XPLORE_COUNT_MALLOC)
+TEST(NoAllocation, WarmLayersOptimisersCemAndStatsAllocateNothing) {
+  constexpr int kState = 17, kAction = 6, kBatch = 64, kSamples = 32;
+  Mlp critic({kState + kAction, 256, 256, 1}, Activation::relu);
+  Rng rng(5);
+  critic.init(rng);
+  Adam adam(critic.num_params(), AdamConfig{});
+  RmsProp rms(critic.num_params(), RmsPropConfig{});
+  Cem cem(kAction, CemConfig{kSamples, 4, 2, 1.0f});
+  RunningMeanStd stats(kState + kAction);
+  const std::vector<float> x = random_vector(kBatch * (kState + kAction), rng);
+  const std::vector<float> dy = random_vector(kBatch, rng);
+  const std::vector<float> states = random_vector(kBatch * kState, rng);
+  std::vector<float> dx(x.size()), actions(kBatch * kAction);
+  const CemScoreFn score = [&](const float* cand, int rows, float* scores) {
+    std::span<const float> q =
+        critic.forward_grouped(states.data(), rows / kSamples, kState, cand, kSamples);
+    std::copy(q.begin(), q.end(), scores);
+  };
+
+  auto work = [&](int rows) {
+    critic.forward(x.data(), rows);
+    critic.zero_grad();
+    critic.backward(dy.data(), dx.data());
+    adam.step(critic.params(), critic.grads());
+    rms.step(critic.params(), critic.grads());
+    cem.maximize(rows, rng, score, actions.data());
+    critic.forward_grouped(states.data(), 1, kState, actions.data(), rows);
+    stats.update(x.data(), static_cast<std::size_t>(rows));
+  };
+  work(kBatch);  // warm-up at the largest size
+
+  g_allocations = 0;
+  g_counting = true;
+  work(kBatch);
+  work(kBatch / 2 + 3);  // a smaller batch reuses the buffers
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+}
+#endif
+
+}  // namespace
+}  // namespace xplore::nn
