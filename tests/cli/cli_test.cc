@@ -157,6 +157,23 @@ TEST(Cli, plugins_lists_components_with_parameters_and_failures) {
     EXPECT_NE(r.output.find(s), std::string::npos) << "missing '" << s << "' in\n" << r.output;
 }
 
+TEST(Cli, plugins_are_found_through_XPLORE_PLUGIN_PATH) {
+  const auto without = run("plugins");
+  EXPECT_EQ(without.output.find("fixture_good"), std::string::npos) << "fixtures must not be on the default path";
+  ::setenv("XPLORE_PLUGIN_PATH", (std::string("/nonexistent:") + XPLORE_FIXTURE_DIR).c_str(), 1);
+  const auto with = run("plugins");
+  ::unsetenv("XPLORE_PLUGIN_PATH");
+  EXPECT_NE(with.output.find("plugin fixture_good 1.0.0"), std::string::npos) << with.output;
+  EXPECT_NE(with.output.find("classic/Pendulum-v1"), std::string::npos) << "the install folder is still searched";
+}
+
+TEST(Cli, check_passes_a_conforming_plugin_file) {
+  const auto r = run(std::string("check ") + XPLORE_FIXTURE_DIR + "/fixture_good.so");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("PASS  fixture/Counter-v0"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(" passed, 0 failed"), std::string::npos) << r.output;
+}
+
 TEST(Cli, check_fails_a_nonconforming_env_with_a_readable_report) {
   const auto r = run(std::string("check ") + XPLORE_FIXTURE_DIR + "/fixture_nonconforming_env.so");
   EXPECT_EQ(r.exit_code, 1) << r.output;

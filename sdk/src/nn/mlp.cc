@@ -1,0 +1,430 @@
+// Fully connected network: forward, backward and grouped inference over row-major floats,
+// with Eigen maps over SDK-owned buffers (Eigen never appears in a header).
+#include "xplore/nn/mlp.h"
+
+// GCC 12 warns about _mm512_undefined_ps inside its own AVX-512 headers (a false positive),
+// and Eigen 3.4 has unused variables when it is not included as a system header
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wunused-variable"
+#include <Eigen/Core>
+#pragma GCC diagnostic pop
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+namespace xplore::nn {
+namespace {
+
+using Index = Eigen::Index;
+using RowMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using ConstStridedMap = Eigen::Map<const RowMatrix, 0, Eigen::OuterStride<>>;
+using VectorMap = Eigen::Map<Eigen::VectorXf>;
+using ConstVectorMap = Eigen::Map<const Eigen::VectorXf>;
+
+// rows per pass of forward_grouped through the whole network: 256 rows of 256 floats keep
+// both chunk buffers in L2 (512 measured within noise of it, 1024 much slower)
+constexpr Index kGroupedChunk = 256;
+
+// grows a buffer to at least n values; never shrinks, so a warm buffer is never reallocated
+void grow(std::vector<float>& v, std::size_t n) {
+  if (v.size() < n) v.resize(n);
+}
+
+// Eigen's own products heap-allocate their packing blocks on every call once the blocks
+// pass EIGEN_STACK_ALLOCATION_LIMIT. This blocking hands Eigen's GEMM kernel blocks that
+// live in a buffer the network owns, so a warm network allocates nothing. It drives
+// Eigen 3.4's internal GEMM entry point (the one its products call); the build requires 3.4.
+class OwnedBlocking : public Eigen::internal::level3_blocking<float, float> {
+ public:
+  OwnedBlocking(Index mc, Index nc, Index kc, float* block_a, float* block_b) {
+    this->m_mc = mc;
+    this->m_nc = nc;
+    this->m_kc = kc;
+    this->m_blockA = block_a;
+    this->m_blockB = block_b;
+  }
+};
+
+float* align_up(float* p) {
+  constexpr std::uintptr_t kAlign = EIGEN_DEFAULT_ALIGN_BYTES;
+  const auto address = reinterpret_cast<std::uintptr_t>(p);
+  return reinterpret_cast<float*>((address + kAlign - 1) & ~(kAlign - 1));
+}
+
+template <int LhsOrder, int RhsOrder>
+void run_gemm(Index rows, Index cols, Index depth, const float* lhs, Index lhs_stride,
+              const float* rhs, Index rhs_stride, float* res, Index res_stride,
+              OwnedBlocking& blocking) {
+  using Product =
+      Eigen::internal::general_matrix_matrix_product<Index, float, LhsOrder, false, float, RhsOrder,
+                                                     false, Eigen::ColMajor, 1>;
+  Product::run(rows, cols, depth, lhs, lhs_stride, rhs, rhs_stride, res, 1, res_stride, 1.0f,
+               blocking, nullptr);
+}
+
+// c (m x n, leading dimension ldc) += op(a) * op(b), everything row-major; op(a) is m x k
+// (a is stored k x m when ta), op(b) is k x n (b is stored n x k when tb). Matrix-vector
+// shapes go to Eigen's GEMV; the rest to Eigen's GEMM kernel with blocks in `workspace`.
+void gemm_add(Index m, Index n, Index k, const float* a, Index lda, bool ta, const float* b,
+              Index ldb, bool tb, float* c, Index ldc, std::vector<float>& workspace) {
+  if (m == 0 || n == 0 || k == 0) return;
+
+  // one output column, contiguous: c = op(a) * b_vector
+  if (n == 1 && ldc == 1 && (tb || ldb == 1)) {
+    VectorMap cv(c, m);
+    ConstVectorMap bv(b, k);
+    if (ta)
+      cv.noalias() += ConstStridedMap(a, k, m, Eigen::OuterStride<>(lda)).transpose() * bv;
+    else
+      cv.noalias() += ConstStridedMap(a, m, k, Eigen::OuterStride<>(lda)) * bv;
+    return;
+  }
+  // one output row: c^T = op(b)^T * a_vector
+  if (m == 1 && (!ta || lda == 1)) {
+    VectorMap cv(c, n);
+    ConstVectorMap av(a, k);
+    if (tb)
+      cv.noalias() += ConstStridedMap(b, n, k, Eigen::OuterStride<>(ldb)) * av;
+    else
+      cv.noalias() += ConstStridedMap(b, k, n, Eigen::OuterStride<>(ldb)).transpose() * av;
+    return;
+  }
+
+  // a row-major c is a column-major c^T = op(b)^T * op(a)^T, which is what Eigen's kernel
+  // computes: lhs op(b)^T is n x k, rhs op(a)^T is k x m
+  Index kc = k, mc = n, nc = m;
+  Eigen::internal::computeProductBlockingSizes<float, float, 1>(kc, mc, nc, Index(1));
+  const std::size_t size_a = static_cast<std::size_t>(kc * mc);
+  const std::size_t size_b = static_cast<std::size_t>(kc * nc);
+  constexpr std::size_t kPad = EIGEN_DEFAULT_ALIGN_BYTES / sizeof(float);
+  grow(workspace, size_a + size_b + 2 * kPad);
+  float* block_a = align_up(workspace.data());
+  float* block_b = align_up(block_a + size_a);
+  OwnedBlocking blocking(mc, nc, kc, block_a, block_b);
+
+  if (tb && ta)
+    run_gemm<Eigen::RowMajor, Eigen::RowMajor>(n, m, k, b, ldb, a, lda, c, ldc, blocking);
+  else if (tb)
+    run_gemm<Eigen::RowMajor, Eigen::ColMajor>(n, m, k, b, ldb, a, lda, c, ldc, blocking);
+  else if (ta)
+    run_gemm<Eigen::ColMajor, Eigen::RowMajor>(n, m, k, b, ldb, a, lda, c, ldc, blocking);
+  else
+    run_gemm<Eigen::ColMajor, Eigen::ColMajor>(n, m, k, b, ldb, a, lda, c, ldc, blocking);
+}
+
+// Element-wise work follows one rule: every element of a buffer takes the same code path,
+// whatever the buffer's address. Plain loops give that (the compiler vectorises them with
+// the scalar semantics). Eigen's element-wise loops over an unaligned buffer peel a head
+// and tail into scalar code, and for some functions (sqrt, log, cos in Eigen 3.4) the
+// scalar version rounds differently from the packet one, so results would change with
+// where malloc put a buffer and a resumed run could drift. Eigen's transcendental
+// functions therefore run on aligned fixed-size blocks only.
+constexpr Index kBlock = 64;
+using Block = Eigen::Array<float, kBlock, 1>;
+
+// x[0, n) = f(x) in blocks; f(in, out) writes out from in, both aligned blocks
+template <typename F>
+void blockwise(float* x, std::size_t n, F f) {
+  Block in, out;
+  for (std::size_t i = 0; i < n; i += kBlock) {
+    const std::size_t len = std::min<std::size_t>(kBlock, n - i);
+    std::memcpy(in.data(), x + i, len * sizeof(float));
+    std::fill(in.data() + len, in.data() + kBlock, 0.0f);
+    f(in, out);
+    std::memcpy(x + i, out.data(), len * sizeof(float));
+  }
+}
+
+// out (rows x width) = `row` repeated, ready for a product to be added
+void fill_rows(float* out, Index rows, const float* row, Index width) {
+  for (Index r = 0; r < rows; ++r) std::memcpy(out + r * width, row, width * sizeof(float));
+}
+
+// delta *= f'(pre) for y = f(pre), written in terms of the layer output y
+void multiply_derivative(Activation act, float* delta, const float* y, std::size_t n) {
+  switch (act) {
+    case Activation::identity:
+      break;
+    case Activation::relu:
+      for (std::size_t i = 0; i < n; ++i) delta[i] = y[i] > 0.0f ? delta[i] : 0.0f;
+      break;
+    case Activation::tanh:
+      for (std::size_t i = 0; i < n; ++i) delta[i] *= 1.0f - y[i] * y[i];
+      break;
+    case Activation::sigmoid:
+      for (std::size_t i = 0; i < n; ++i) delta[i] *= y[i] * (1.0f - y[i]);
+      break;
+  }
+}
+
+std::string shape_text(const std::vector<std::uint64_t>& sizes) {
+  std::string text;
+  for (std::size_t i = 0; i < sizes.size(); ++i) {
+    if (i) text += '-';
+    text += std::to_string(sizes[i]);
+  }
+  return text;
+}
+
+std::vector<std::uint64_t> sizes_u64(const std::vector<int>& sizes) {
+  return std::vector<std::uint64_t>(sizes.begin(), sizes.end());
+}
+
+}  // namespace
+
+void apply_activation(Activation a, std::span<float> x) {
+  float* v = x.data();
+  const std::size_t n = x.size();
+  switch (a) {
+    case Activation::identity:
+      break;
+    case Activation::relu:
+      for (std::size_t i = 0; i < n; ++i) v[i] = v[i] > 0.0f ? v[i] : 0.0f;
+      break;
+    case Activation::tanh:
+      blockwise(v, n, [](const Block& in, Block& out) { out = in.tanh(); });
+      break;
+    case Activation::sigmoid:
+      blockwise(v, n, [](const Block& in, Block& out) { out = in.logistic(); });
+      break;
+  }
+}
+
+Mlp::Mlp(std::vector<int> sizes, Activation hidden, Activation output)
+    : sizes_(std::move(sizes)), hidden_(hidden), output_(output) {
+  if (sizes_.size() < 2)
+    throw std::invalid_argument("Mlp: expected at least an input and an output size, got " +
+                                std::to_string(sizes_.size()) + " sizes");
+  for (int s : sizes_)
+    if (s <= 0)
+      throw std::invalid_argument("Mlp: layer sizes must be positive, got " +
+                                  shape_text(sizes_u64(sizes_)));
+
+  // lay out W0, b0, W1, b1, ... in one buffer
+  const std::size_t layers = sizes_.size() - 1;
+  w_offset_.resize(layers);
+  b_offset_.resize(layers);
+  std::size_t offset = 0;
+  for (std::size_t l = 0; l < layers; ++l) {
+    const auto in = static_cast<std::size_t>(sizes_[l]);
+    const auto out = static_cast<std::size_t>(sizes_[l + 1]);
+    w_offset_[l] = offset;
+    offset += out * in;
+    b_offset_[l] = offset;
+    offset += out;
+  }
+  params_.assign(offset, 0.0f);
+  grads_.assign(offset, 0.0f);
+  acts_.resize(layers + 1);
+}
+
+void Mlp::init(Rng& rng) {
+  for (std::size_t l = 0; l + 1 < sizes_.size(); ++l) {
+    const float bound = 1.0f / std::sqrt(static_cast<float>(sizes_[l]));
+    for (float& w : weight(static_cast<int>(l))) w = rng.uniform(-bound, bound);
+    for (float& b : bias(static_cast<int>(l))) b = rng.uniform(-bound, bound);
+  }
+}
+
+std::span<float> Mlp::weight(int layer) {
+  if (layer < 0 || layer + 1 >= static_cast<int>(sizes_.size()))
+    throw std::out_of_range("Mlp::weight: no layer " + std::to_string(layer));
+  const auto n = static_cast<std::size_t>(sizes_[layer]) * sizes_[layer + 1];
+  return {params_.data() + w_offset_[layer], n};
+}
+
+std::span<float> Mlp::bias(int layer) {
+  if (layer < 0 || layer + 1 >= static_cast<int>(sizes_.size()))
+    throw std::out_of_range("Mlp::bias: no layer " + std::to_string(layer));
+  return {params_.data() + b_offset_[layer], static_cast<std::size_t>(sizes_[layer + 1])};
+}
+
+std::span<const float> Mlp::forward(const float* x, int rows) {
+  if (sizes_.empty()) throw std::logic_error("Mlp::forward: the network has no layers");
+  if (rows < 0) throw std::invalid_argument("Mlp::forward: negative row count");
+  const int layers = static_cast<int>(sizes_.size()) - 1;
+  rows_ = rows;
+
+  // keep a copy of the input: the first layer's weight gradient needs it
+  const std::size_t in_values = static_cast<std::size_t>(rows) * sizes_[0];
+  grow(acts_[0], in_values);
+  if (in_values) std::memcpy(acts_[0].data(), x, in_values * sizeof(float));
+
+  for (int l = 0; l < layers; ++l) {
+    const Index in = sizes_[l], out = sizes_[l + 1];
+    const std::size_t n = static_cast<std::size_t>(rows) * out;
+    grow(acts_[l + 1], n);
+    float* y = acts_[l + 1].data();
+    fill_rows(y, rows, params_.data() + b_offset_[l], out);
+    gemm_add(rows, out, in, acts_[l].data(), in, false, params_.data() + w_offset_[l], in, true, y,
+             out, gemm_ws_);
+    apply_activation(l + 1 == layers ? output_ : hidden_, {y, n});
+  }
+  return {acts_[layers].data(), static_cast<std::size_t>(rows) * sizes_.back()};
+}
+
+void Mlp::backward(const float* dy, float* dx) {
+  if (rows_ < 0) throw std::logic_error("Mlp::backward: no forward pass to go back through");
+  const int layers = static_cast<int>(sizes_.size()) - 1;
+  const Index rows = rows_;
+  if (rows == 0) return;
+
+  const int widest = *std::max_element(sizes_.begin() + 1, sizes_.end());
+  grow(delta_, static_cast<std::size_t>(rows) * widest);
+  grow(delta_next_, static_cast<std::size_t>(rows) * widest);
+
+  // delta = dL/d(pre-activation) of the last layer
+  const std::size_t out_values = static_cast<std::size_t>(rows) * sizes_.back();
+  std::memcpy(delta_.data(), dy, out_values * sizeof(float));
+  multiply_derivative(output_, delta_.data(), acts_[layers].data(), out_values);
+
+  for (int l = layers - 1; l >= 0; --l) {
+    const Index in = sizes_[l], out = sizes_[l + 1];
+    const float* a = acts_[l].data();
+    const float* w = params_.data() + w_offset_[l];
+
+    // dW += delta^T a; db += column sums of delta
+    gemm_add(out, in, rows, delta_.data(), out, true, a, in, false, grads_.data() + w_offset_[l],
+             in, gemm_ws_);
+    float* db = grads_.data() + b_offset_[l];
+    for (Index r = 0; r < rows; ++r) {
+      const float* d = delta_.data() + r * out;
+      for (Index o = 0; o < out; ++o) db[o] += d[o];
+    }
+
+    // delta of the layer below = (delta W) * f'(its output)
+    if (l > 0) {
+      const std::size_t n = static_cast<std::size_t>(rows) * in;
+      std::fill_n(delta_next_.data(), n, 0.0f);
+      gemm_add(rows, in, out, delta_.data(), out, false, w, in, false, delta_next_.data(), in,
+               gemm_ws_);
+      multiply_derivative(hidden_, delta_next_.data(), a, n);
+      std::swap(delta_, delta_next_);
+    } else if (dx) {
+      std::fill_n(dx, static_cast<std::size_t>(rows) * in, 0.0f);
+      gemm_add(rows, in, out, delta_.data(), out, false, w, in, false, dx, in, gemm_ws_);
+    }
+  }
+}
+
+void Mlp::zero_grad() { std::fill(grads_.begin(), grads_.end(), 0.0f); }
+
+std::span<const float> Mlp::forward_grouped(const float* group_x, int groups, int group_dim,
+                                            const float* row_x, int rows_per_group) {
+  if (sizes_.empty()) throw std::logic_error("Mlp::forward_grouped: the network has no layers");
+  const int in = sizes_[0];
+  if (groups < 0 || rows_per_group < 0 || group_dim < 0 || group_dim > in)
+    throw std::invalid_argument(
+        "Mlp::forward_grouped: expected 0 <= group_dim <= " + std::to_string(in) +
+        " and non-negative counts, got group_dim " + std::to_string(group_dim));
+  const int layers = static_cast<int>(sizes_.size()) - 1;
+  const int row_dim = in - group_dim;
+  const Index rows = static_cast<Index>(groups) * rows_per_group;
+  const Index out_dim = sizes_.back();
+  const Index chunk = std::min<Index>(rows, kGroupedChunk);
+  const int widest = *std::max_element(sizes_.begin() + 1, sizes_.end());
+  grow(infer_a_, static_cast<std::size_t>(chunk) * widest);
+  grow(infer_b_, static_cast<std::size_t>(chunk) * widest);
+  grow(infer_out_, static_cast<std::size_t>(rows) * out_dim);
+
+  // first layer, shared part once per group: group_pre = b0 + group_x W0[:, :group_dim]^T
+  const Index h = sizes_[1];
+  const float* w0 = params_.data() + w_offset_[0];
+  grow(group_pre_, static_cast<std::size_t>(groups) * h);
+  fill_rows(group_pre_.data(), groups, params_.data() + b_offset_[0], h);
+  gemm_add(groups, h, group_dim, group_x, group_dim, false, w0, in, true, group_pre_.data(), h,
+           gemm_ws_);
+
+  // the rows go through the whole network a chunk at a time, so the layer outputs stay in
+  // cache however many candidates there are
+  for (Index first = 0; first < rows; first += chunk) {
+    const Index n = std::min(chunk, rows - first);
+    float* out_rows = infer_out_.data() + first * out_dim;
+
+    // first layer per row: y = group_pre[group] + row_x W0[:, group_dim:]^T
+    float* y = layers == 1 ? out_rows : infer_a_.data();
+    for (Index r = 0; r < n; ++r)
+      std::memcpy(y + r * h, group_pre_.data() + ((first + r) / rows_per_group) * h,
+                  h * sizeof(float));
+    gemm_add(n, h, row_dim, row_x + first * row_dim, row_dim, false, w0 + group_dim, in, true, y,
+             h, gemm_ws_);
+    apply_activation(layers == 1 ? output_ : hidden_, {y, static_cast<std::size_t>(n * h)});
+
+    // the rest of the network, ping-ponging between the two chunk buffers
+    float* x = y;
+    for (int l = 1; l < layers; ++l) {
+      const Index lin = sizes_[l], lout = sizes_[l + 1];
+      const bool last = l + 1 == layers;
+      y = last ? out_rows : (x == infer_a_.data() ? infer_b_.data() : infer_a_.data());
+      fill_rows(y, n, params_.data() + b_offset_[l], lout);
+      gemm_add(n, lout, lin, x, lin, false, params_.data() + w_offset_[l], lin, true, y, lout,
+               gemm_ws_);
+      apply_activation(last ? output_ : hidden_, {y, static_cast<std::size_t>(n * lout)});
+      x = y;
+    }
+  }
+  return {infer_out_.data(), static_cast<std::size_t>(rows) * out_dim};
+}
+
+void Mlp::copy_from(const Mlp& src) {
+  if (src.sizes_ != sizes_)
+    throw std::invalid_argument("Mlp::copy_from: shapes differ (" + shape_text(sizes_u64(sizes_)) +
+                                " vs " + shape_text(sizes_u64(src.sizes_)) + ")");
+  std::copy(src.params_.begin(), src.params_.end(), params_.begin());
+}
+
+void Mlp::soft_update_from(const Mlp& src, float tau) {
+  if (src.sizes_ != sizes_)
+    throw std::invalid_argument("Mlp::soft_update_from: shapes differ (" +
+                                shape_text(sizes_u64(sizes_)) + " vs " +
+                                shape_text(sizes_u64(src.sizes_)) + ")");
+  const float keep = 1.0f - tau;
+  const float* from = src.params_.data();
+  float* to = params_.data();
+  for (std::size_t i = 0; i < params_.size(); ++i) to[i] = keep * to[i] + tau * from[i];
+}
+
+void Mlp::save(ArchiveWriter& out, std::string_view name) const {
+  ArchiveWriter w = out.scope(name);
+  const std::vector<std::uint64_t> sizes = sizes_u64(sizes_);
+  w.put_u64("depth", sizes.size());
+  w.put_u64s("sizes", sizes);
+  const std::uint64_t acts[2] = {static_cast<std::uint64_t>(hidden_),
+                                 static_cast<std::uint64_t>(output_)};
+  w.put_u64s("activations", acts);
+  w.put_floats("params", params_);
+}
+
+void Mlp::load(const ArchiveReader& in, std::string_view name) {
+  const ArchiveReader r = in.scope(name);
+  const std::vector<std::uint64_t> mine = sizes_u64(sizes_);
+
+  // the stored shape must be this network's shape
+  std::vector<std::uint64_t> stored(r.get_u64("depth"));
+  if (stored.size() > 1024)
+    throw ArchiveError("Mlp '" + std::string(name) + "': checkpoint claims " +
+                       std::to_string(stored.size()) + " layer sizes");
+  r.get_u64s("sizes", stored);
+  if (stored != mine)
+    throw ArchiveError("Mlp '" + std::string(name) + "': checkpoint holds a " + shape_text(stored) +
+                       " network, this network is " + shape_text(mine));
+  std::uint64_t acts[2];
+  r.get_u64s("activations", acts);
+  if (acts[0] != static_cast<std::uint64_t>(hidden_) ||
+      acts[1] != static_cast<std::uint64_t>(output_))
+    throw ArchiveError("Mlp '" + std::string(name) +
+                       "': checkpoint activations differ from this network's");
+  r.get_floats("params", params_);
+
+  // activations of an earlier forward no longer match the parameters
+  zero_grad();
+  rows_ = -1;
+}
+
+}  // namespace xplore::nn

@@ -1,0 +1,142 @@
+// Adam and RMSProp over flat parameter spans, following PyTorch's update rules.
+#include "xplore/nn/optim.h"
+
+// GCC 12 warns about _mm512_undefined_ps inside its own AVX-512 headers (a false positive),
+// and Eigen 3.4 has unused variables when it is not included as a system header
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wunused-variable"
+#include <Eigen/Core>
+#pragma GCC diagnostic pop
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+namespace xplore::nn {
+namespace {
+
+// The updates run on aligned fixed-size blocks so that every element takes Eigen's packet
+// path (its square root is not the scalar one); Eigen's loops over unaligned spans would
+// peel a head and tail into scalar code, and results would depend on buffer addresses.
+constexpr std::size_t kBlock = 64;
+using Block = Eigen::Array<float, kBlock, 1>;
+
+void load_block(Block& b, const float* src, std::size_t len) {
+  std::memcpy(b.data(), src, len * sizeof(float));
+  std::fill(b.data() + len, b.data() + kBlock, 0.0f);
+}
+
+void store_block(const Block& b, float* dst, std::size_t len) {
+  std::memcpy(dst, b.data(), len * sizeof(float));
+}
+
+void check_sizes(const char* who, std::size_t state, std::size_t params, std::size_t grads) {
+  if (params != state || grads != state)
+    throw std::invalid_argument(std::string(who) + ": expected " + std::to_string(state) +
+                                " parameters and gradients, got " + std::to_string(params) +
+                                " and " + std::to_string(grads));
+}
+
+}  // namespace
+
+Adam::Adam(std::size_t num_params, AdamConfig config)
+    : config_(config), m_(num_params, 0.0f), v_(num_params, 0.0f) {}
+
+void Adam::step(std::span<float> params, std::span<const float> grads) {
+  check_sizes("Adam::step", m_.size(), params.size(), grads.size());
+  ++t_;
+  // bias corrections in double, as PyTorch computes them on the host
+  const double t = static_cast<double>(t_);
+  const double correction1 = 1.0 - std::pow(static_cast<double>(config_.beta1), t);
+  const double correction2 = 1.0 - std::pow(static_cast<double>(config_.beta2), t);
+  const auto step_size = static_cast<float>(config_.lr / correction1);
+  const auto sqrt_correction2 = static_cast<float>(std::sqrt(correction2));
+
+  const float b1 = config_.beta1, b2 = config_.beta2, eps = config_.eps;
+  Block p, g, m, v;
+  for (std::size_t i = 0; i < m_.size(); i += kBlock) {
+    const std::size_t len = std::min(kBlock, m_.size() - i);
+    load_block(p, params.data() + i, len);
+    load_block(g, grads.data() + i, len);
+    load_block(m, m_.data() + i, len);
+    load_block(v, v_.data() + i, len);
+    m = b1 * m + (1.0f - b1) * g;
+    v = b2 * v + (1.0f - b2) * g.square();
+    p -= step_size * m / (v.sqrt() / sqrt_correction2 + eps);
+    store_block(p, params.data() + i, len);
+    store_block(m, m_.data() + i, len);
+    store_block(v, v_.data() + i, len);
+  }
+}
+
+void Adam::save(ArchiveWriter& out, std::string_view name) const {
+  ArchiveWriter w = out.scope(name);
+  w.put_floats("m", m_);
+  w.put_floats("v", v_);
+  w.put_u64("step", t_);
+}
+
+void Adam::load(const ArchiveReader& in, std::string_view name) {
+  const ArchiveReader r = in.scope(name);
+  r.get_floats("m", m_);
+  r.get_floats("v", v_);
+  t_ = r.get_u64("step");
+}
+
+RmsProp::RmsProp(std::size_t num_params, RmsPropConfig config)
+    : config_(config), sq_(num_params, 0.0f), mean_(num_params, 0.0f), mom_(num_params, 0.0f) {}
+
+void RmsProp::step(std::span<float> params, std::span<const float> grads) {
+  check_sizes("RmsProp::step", sq_.size(), params.size(), grads.size());
+  const float alpha = config_.decay, lr = config_.lr, eps = config_.eps;
+  const float momentum = config_.momentum;
+  Block p, g, sq, mean, mom, denom;
+  for (std::size_t i = 0; i < sq_.size(); i += kBlock) {
+    const std::size_t len = std::min(kBlock, sq_.size() - i);
+    load_block(p, params.data() + i, len);
+    load_block(g, grads.data() + i, len);
+    load_block(sq, sq_.data() + i, len);
+
+    // square_avg = alpha sq + (1 - alpha) g^2; eps goes outside the square root
+    sq = alpha * sq + (1.0f - alpha) * g.square();
+    if (config_.centered) {
+      // centred: sqrt(E[g^2] - E[g]^2); the max(0) only guards rounding below zero
+      load_block(mean, mean_.data() + i, len);
+      mean = alpha * mean + (1.0f - alpha) * g;
+      denom = (sq - mean.square()).max(0.0f).sqrt() + eps;
+      store_block(mean, mean_.data() + i, len);
+    } else {
+      denom = sq.sqrt() + eps;
+    }
+    if (momentum > 0.0f) {
+      load_block(mom, mom_.data() + i, len);
+      mom = momentum * mom + g / denom;
+      p -= lr * mom;
+      store_block(mom, mom_.data() + i, len);
+    } else {
+      p -= lr * g / denom;
+    }
+    store_block(p, params.data() + i, len);
+    store_block(sq, sq_.data() + i, len);
+  }
+}
+
+void RmsProp::save(ArchiveWriter& out, std::string_view name) const {
+  ArchiveWriter w = out.scope(name);
+  w.put_floats("square_avg", sq_);
+  w.put_floats("grad_avg", mean_);
+  w.put_floats("momentum", mom_);
+}
+
+void RmsProp::load(const ArchiveReader& in, std::string_view name) {
+  const ArchiveReader r = in.scope(name);
+  r.get_floats("square_avg", sq_);
+  r.get_floats("grad_avg", mean_);
+  r.get_floats("momentum", mom_);
+}
+
+}  // namespace xplore::nn
