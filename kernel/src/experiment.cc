@@ -31,6 +31,18 @@ ParamSchema trainer_schema() {
 
 namespace {
 
+// MemAvailable from /proc/meminfo, in bytes (0 when it cannot be read).
+double available_memory_bytes() {
+  std::FILE* f = std::fopen("/proc/meminfo", "r");
+  if (!f) return 0;
+  char line[256];
+  double kib = 0;
+  while (std::fgets(line, sizeof line, f))
+    if (std::sscanf(line, "MemAvailable: %lf kB", &kib) == 1) break;
+  std::fclose(f);
+  return kib * 1024.0;
+}
+
 Params merged(const Params& base, const Params& overrides) {
   Params out = base;
   for (const auto& [k, e] : overrides.entries()) out.set(k, e.value, e.source);
@@ -118,6 +130,11 @@ std::unique_ptr<Experiment> build_experiment(Manifest manifest, const PluginLoad
   const double bytes = static_cast<double>(ReplayBuffer::bytes_for(t.replay_capacity, obs_dim, act_dim)) * actors;
   std::printf("replay: %d stream%s x %lld transitions x (%zu obs + %zu action) floats = %.1f MiB\n", actors,
               actors > 1 ? "s" : "", static_cast<long long>(t.replay_capacity), obs_dim, act_dim, bytes / (1 << 20));
+  if (const double available = available_memory_bytes(); available > 0 && bytes > 0.9 * available)
+    throw ManifestError(x->trainer_params.source("replay_capacity").describe() + ": replay memory of " +
+                        std::to_string(static_cast<long long>(bytes / (1 << 20))) + " MiB does not fit in the " +
+                        std::to_string(static_cast<long long>(available / (1 << 20))) +
+                        " MiB this machine has available; lower trainer.replay_capacity");
   for (int i = 0; i < actors; ++i) {
     x->actor_envs.push_back(make_env(x->env_ref, x->env_params, EnvContext{"actor" + std::to_string(i)}));
     x->streams.push_back(std::make_unique<ReplayBuffer>(t.replay_capacity, obs_dim, act_dim));

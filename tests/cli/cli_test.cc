@@ -142,6 +142,14 @@ INSTANTIATE_TEST_SUITE_P(
       return s.substr(0, s.find('.'));
     });
 
+TEST_F(CliRun, replay_that_cannot_fit_in_memory_is_refused_at_start) {
+  const auto r = run("run " + data("tiny.toml") + output_flag() + " --set trainer.replay_capacity=9000000000");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--set trainer.replay_capacity=9000000000: replay memory of"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("does not fit"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 TEST_F(CliRun, bad_override_names_the_override) {
   const auto r = run("run " + data("tiny.toml") + output_flag() + " --set learner.gama=0.9");
   EXPECT_EQ(r.exit_code, 2);
