@@ -1,6 +1,7 @@
 // Registered conformance cases, the standard specs, random batches and the report printer.
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cstdio>
 
 #include "xplore/testing/conformance.h"
@@ -37,6 +38,12 @@ std::vector<NamedSpec> standard_specs() {
   disc.max_episode_steps = 50;
   specs.push_back({"box6-to-discrete3", disc});
   return specs;
+}
+
+std::string test_name(const std::string& name, std::size_t index) {
+  std::string s;
+  for (char c : name) s += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+  return s + "_" + std::to_string(index);
 }
 
 namespace {

@@ -166,15 +166,9 @@ TEST_P(EnvConformance, goal_reward_matches_step) {
   }
 }
 
-std::string case_name(const ::testing::TestParamInfo<EnvCase>& info) {
-  std::string s;
-  for (char c : info.param.name) s += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
-  return s + "_" + std::to_string(info.index);
-}
-
 }  // namespace
 
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(EnvConformance);
-INSTANTIATE_TEST_SUITE_P(Env, EnvConformance, ::testing::ValuesIn(env_cases()), case_name);
+INSTANTIATE_TEST_SUITE_P(Env, EnvConformance, ::testing::ValuesIn(env_cases()), [](const auto& info) { return test_name(info.param.name, info.index); });
 
 }  // namespace xplore::testing

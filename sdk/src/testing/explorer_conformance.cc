@@ -117,15 +117,9 @@ TEST_P(ExplorerConformance, save_then_load_round_trip) {
   EXPECT_EQ(original.drive(GetParam().spec, 6), restored.drive(GetParam().spec, 6)) << "behaviour after load differs";
 }
 
-std::string case_name(const ::testing::TestParamInfo<ExplorerCase>& info) {
-  std::string s;
-  for (char c : info.param.name) s += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
-  return s + "_" + std::to_string(info.index);
-}
-
 }  // namespace
 
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(ExplorerConformance);
-INSTANTIATE_TEST_SUITE_P(Explorer, ExplorerConformance, ::testing::ValuesIn(explorer_cases()), case_name);
+INSTANTIATE_TEST_SUITE_P(Explorer, ExplorerConformance, ::testing::ValuesIn(explorer_cases()), [](const auto& info) { return test_name(info.param.name, info.index); });
 
 }  // namespace xplore::testing

@@ -114,15 +114,9 @@ TEST_P(LearnerConformance, save_then_load_round_trip) {
   EXPECT_EQ(td(*original), td(*restored)) << "td errors differ after further training";
 }
 
-std::string case_name(const ::testing::TestParamInfo<LearnerCase>& info) {
-  std::string s;
-  for (char c : info.param.name) s += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
-  return s + "_" + std::to_string(info.index);
-}
-
 }  // namespace
 
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(LearnerConformance);
-INSTANTIATE_TEST_SUITE_P(Learner, LearnerConformance, ::testing::ValuesIn(learner_cases()), case_name);
+INSTANTIATE_TEST_SUITE_P(Learner, LearnerConformance, ::testing::ValuesIn(learner_cases()), [](const auto& info) { return test_name(info.param.name, info.index); });
 
 }  // namespace xplore::testing

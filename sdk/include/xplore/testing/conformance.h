@@ -68,6 +68,9 @@ void PrintTo(const EnvCase& c, std::ostream* os);
 void PrintTo(const LearnerCase& c, std::ostream* os);
 void PrintTo(const ExplorerCase& c, std::ostream* os);
 
+// A gtest-safe test name for case `index` named `name` (letters, digits and '_').
+std::string test_name(const std::string& name, std::size_t index);
+
 // Fills a batch with random transitions drawn inside the spec's spaces.
 void fill_random_batch(const EnvSpec& spec, Rng& rng, Batch& batch);
 
