@@ -25,7 +25,9 @@ set_target_properties(xplore_sdk PROPERTIES
   EXPORT_NAME sdk)
 
 # The abstract GoogleTest suites every component must pass (DESIGN.md, Tests).
-add_library(xplore_conformance SHARED
+# Static, so each program that runs the suites holds exactly one copy of GoogleTest
+# (Debian ships gtest as a static library only).
+add_library(xplore_conformance STATIC
   src/testing/env_conformance.cc
   src/testing/learner_conformance.cc
   src/testing/explorer_conformance.cc
@@ -33,10 +35,7 @@ add_library(xplore_conformance SHARED
 )
 add_library(xplore::conformance ALIAS xplore_conformance)
 target_link_libraries(xplore_conformance PUBLIC xplore_sdk GTest::gtest)
-set_target_properties(xplore_conformance PROPERTIES
-  VERSION ${PROJECT_VERSION}
-  SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
-  EXPORT_NAME conformance)
+set_target_properties(xplore_conformance PROPERTIES EXPORT_NAME conformance)
 
 install(TARGETS xplore_sdk xplore_conformance EXPORT xploreTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -25,7 +25,10 @@ class RunningAverage {
   void add(double x) { sum_ += x; ++count_; }
   double mean() const { return count_ ? sum_ / static_cast<double>(count_) : 0.0; }
   long count() const { return count_; }
+  double sum() const { return sum_; }
   void reset() { sum_ = 0; count_ = 0; }
+  // Puts back a saved sum and count (checkpoints).
+  void restore(double sum, long count) { sum_ = sum; count_ = count; }
 
  private:
   double sum_ = 0;

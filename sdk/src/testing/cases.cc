@@ -7,19 +7,6 @@
 #include "xplore/testing/conformance.h"
 
 namespace xplore::testing {
-namespace {
-std::vector<EnvCase>& env_store() { static std::vector<EnvCase> v; return v; }
-std::vector<LearnerCase>& learner_store() { static std::vector<LearnerCase> v; return v; }
-std::vector<ExplorerCase>& explorer_store() { static std::vector<ExplorerCase> v; return v; }
-}  // namespace
-
-void add_env_case(EnvCase c) { env_store().push_back(std::move(c)); }
-void add_learner_case(LearnerCase c) { learner_store().push_back(std::move(c)); }
-void add_explorer_case(ExplorerCase c) { explorer_store().push_back(std::move(c)); }
-const std::vector<EnvCase>& env_cases() { return env_store(); }
-const std::vector<LearnerCase>& learner_cases() { return learner_store(); }
-const std::vector<ExplorerCase>& explorer_cases() { return explorer_store(); }
-
 std::vector<NamedSpec> standard_specs() {
   std::vector<NamedSpec> specs;
   EnvSpec box;

@@ -7,6 +7,16 @@
 #include "xplore/testing/conformance.h"
 
 namespace xplore::testing {
+
+// The case registry lives beside the suite so that linking a program that adds cases
+// (from the static conformance library) also links this suite's instantiation.
+std::vector<EnvCase>& env_store() {
+  static std::vector<EnvCase> v;
+  return v;
+}
+void add_env_case(EnvCase c) { env_store().push_back(std::move(c)); }
+const std::vector<EnvCase>& env_cases() { return env_store(); }
+
 namespace {
 
 class EnvConformance : public ::testing::TestWithParam<EnvCase> {

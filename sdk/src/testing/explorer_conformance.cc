@@ -8,6 +8,16 @@
 #include "xplore/testing/conformance.h"
 
 namespace xplore::testing {
+
+// The case registry lives beside the suite so that linking a program that adds cases
+// (from the static conformance library) also links this suite's instantiation.
+std::vector<ExplorerCase>& explorer_store() {
+  static std::vector<ExplorerCase> v;
+  return v;
+}
+void add_explorer_case(ExplorerCase c) { explorer_store().push_back(std::move(c)); }
+const std::vector<ExplorerCase>& explorer_cases() { return explorer_store(); }
+
 namespace {
 
 // A small world for an explorer: its actors' streams filled with random transitions,

@@ -7,6 +7,16 @@
 #include "xplore/testing/conformance.h"
 
 namespace xplore::testing {
+
+// The case registry lives beside the suite so that linking a program that adds cases
+// (from the static conformance library) also links this suite's instantiation.
+std::vector<LearnerCase>& learner_store() {
+  static std::vector<LearnerCase> v;
+  return v;
+}
+void add_learner_case(LearnerCase c) { learner_store().push_back(std::move(c)); }
+const std::vector<LearnerCase>& learner_cases() { return learner_store(); }
+
 namespace {
 
 constexpr std::size_t kBatch = 32;
