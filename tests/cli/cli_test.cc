@@ -100,6 +100,16 @@ TEST_F(CliRun, resolved_manifest_reruns_to_the_same_metrics) {
   EXPECT_EQ(strip_time(read(dir / "metrics.csv")), strip_time(read(out / "again" / "seed3" / "metrics.csv")));
 }
 
+TEST_F(CliRun, plugins_are_found_through_the_manifest_plugin_paths) {
+  const std::string set_paths = std::string(" --set 'run.plugin_paths=[\"") + XPLORE_FIXTURE_DIR + "\"]'";
+  const auto r = run("run " + data("tiny.toml") + output_flag() + set_paths + " --set env.id=fixture/Counter-v0");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("fixture/Counter-v0 with td3_cem-v1"), std::string::npos) << r.output;
+  const auto without = run("run " + data("tiny.toml") + output_flag() + " --set env.id=fixture/Counter-v0");
+  EXPECT_EQ(without.exit_code, 2);
+  EXPECT_NE(without.output.find("unknown env id 'fixture/Counter-v0'"), std::string::npos) << without.output;
+}
+
 TEST_F(CliRun, existing_run_folder_is_not_overwritten_without_force) {
   ASSERT_EQ(run("run " + data("tiny.toml") + output_flag()).exit_code, 0);
   const auto again = run("run " + data("tiny.toml") + output_flag());
