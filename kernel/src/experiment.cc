@@ -25,6 +25,10 @@ ParamSchema trainer_schema() {
   s.add_int("replay_capacity", 1000000, "transitions kept per actor stream").range(1, 1e10);
   s.add_int("eval_every", 5000, "iterations between evaluations (and metrics rows)").range(1, 1e12);
   s.add_int("eval_episodes", 10, "greedy episodes per evaluation and policy").range(1, 100000);
+  s.add_int("checkpoint_every", 0,
+            "iterations between checkpoints (0: none); written at the first iteration after that where the run "
+            "can be continued exactly")
+      .range(0, 1e12);
   s.add_bool("progress", true, "print a progress line while training");
   return s;
 }
@@ -77,6 +81,7 @@ std::unique_ptr<Experiment> build_experiment(Manifest manifest, const PluginLoad
   t.replay_capacity = tp.get_int("replay_capacity");
   t.eval_every = tp.get_int("eval_every");
   t.eval_episodes = tp.get_int("eval_episodes");
+  t.checkpoint_every = tp.get_int("checkpoint_every");
   t.progress = tp.get_bool("progress");
 
   auto lookup = [&](const Section& s, ComponentKind kind) {

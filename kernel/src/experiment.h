@@ -32,6 +32,7 @@ struct TrainerSettings {
   std::int64_t replay_capacity = 0;  // per actor stream
   std::int64_t eval_every = 0;
   std::int64_t eval_episodes = 10;
+  std::int64_t checkpoint_every = 0;  // 0: no checkpoints
   bool progress = true;
 };
 

@@ -1,5 +1,7 @@
 // The `xplore` command: run, plugins, check.
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <cstring>
 #include <filesystem>
 #include <string>
@@ -28,6 +30,7 @@ commands:
   run MANIFEST [--set SECTION.KEY=VALUE]... [--force]
                           train the experiment a manifest describes; the run folder is
                           <run.output>/<run.name>/seed<run.seed>
+  resume RUN_DIR          continue a run from its newest checkpoint (trainer.checkpoint_every)
   plugins                 list every plugin and component with its parameters
   check ID_OR_PLUGIN_FILE [GTEST_FLAGS]
                           run the conformance suites on one component or on every
@@ -81,6 +84,17 @@ PluginLoader load_plugins(const std::vector<fs::path>& first) {
 
 std::vector<fs::path> as_paths(const std::vector<std::string>& v) { return {v.begin(), v.end()}; }
 
+void print_summary(const TrainSummary& s, const fs::path& dir) {
+  std::printf("\ndone: %lld steps in %.1f s (%.0f steps/s)\n", static_cast<long long>(s.steps), s.wall_seconds,
+              static_cast<double>(s.steps) / std::max(1e-9, s.wall_seconds));
+  for (const auto& [who, e] : s.final_eval) {
+    std::printf("  final evaluation, %-10s return %8.1f +/- %.1f", who.c_str(), e.mean_return, e.std_return);
+    if (!std::isnan(e.success_rate)) std::printf("  success %.0f%%", 100 * e.success_rate);
+    std::printf("\n");
+  }
+  std::printf("  metrics: %s\n", (dir / "metrics.csv").c_str());
+}
+
 int cmd_run(const CommandLine& cl) {
   if (cl.positional.size() != 1) {
     std::fprintf(stderr, "usage: xplore run MANIFEST [--set SECTION.KEY=VALUE]... [--force]\n");
@@ -105,21 +119,68 @@ int cmd_run(const CommandLine& cl) {
 
   const fs::path dir = x->run.output / x->run.name / ("seed" + std::to_string(x->run.seed));
   try {
-    RunStore store(dir, cl.force);
+    RunStore store(dir, cl.force ? RunStore::Mode::replace : RunStore::Mode::create);
     store.write_file("manifest.resolved.toml", x->resolved_manifest());
     std::printf("run %s: %s with %s and %s, seed %lld, %lld steps -> %s\n", x->run.name.c_str(), x->manifest.env.id.c_str(),
                 x->manifest.learner.id.c_str(), x->manifest.explorer.id.c_str(), static_cast<long long>(x->run.seed),
                 static_cast<long long>(x->trainer.total_steps), dir.c_str());
     std::fflush(stdout);
-    const TrainSummary s = train(*x, store);
-    std::printf("\ndone: %lld steps in %.1f s (%.0f steps/s)\n", static_cast<long long>(s.steps), s.wall_seconds,
-                static_cast<double>(s.steps) / std::max(1e-9, s.wall_seconds));
-    for (const auto& [who, e] : s.final_eval) {
-      std::printf("  final evaluation, %-10s return %8.1f +/- %.1f", who.c_str(), e.mean_return, e.std_return);
-      if (!std::isnan(e.success_rate)) std::printf("  success %.0f%%", 100 * e.success_rate);
-      std::printf("\n");
+    Trainer trainer(*x, store);
+    print_summary(trainer.run(), dir);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "\nerror: %s\n", e.what());
+    return kExitFailure;
+  }
+  return 0;
+}
+
+// Continues a run from its newest readable checkpoint, with the manifest it was started with.
+int cmd_resume(const CommandLine& cl) {
+  if (cl.positional.size() != 1) {
+    std::fprintf(stderr, "usage: xplore resume RUN_DIR\n");
+    return kExitUsage;
+  }
+  const fs::path dir = cl.positional[0];
+  const fs::path manifest = dir / "manifest.resolved.toml";
+  if (!fs::exists(manifest)) {
+    std::fprintf(stderr, "error: %s is not a run folder (no manifest.resolved.toml)\n", dir.c_str());
+    return kExitUsage;
+  }
+  std::unique_ptr<Experiment> x;
+  PluginLoader loader;
+  try {
+    Manifest m = load_manifest(manifest, cl.overrides);
+    auto first = as_paths(cl.plugin_paths);
+    first.insert(first.end(), m.plugin_paths.begin(), m.plugin_paths.end());
+    loader = load_plugins(first);
+    report_failures(loader);
+    x = build_experiment(std::move(m), loader);
+  } catch (const ManifestError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitFailure;
+  }
+  try {
+    const auto checkpoint = latest_checkpoint(dir);
+    std::int64_t from = 0;
+    std::unique_ptr<RunStore> store;
+    std::unique_ptr<Trainer> trainer;
+    if (checkpoint) {
+      from = checkpoint_step(*checkpoint);
+      store = std::make_unique<RunStore>(dir, RunStore::Mode::resume, from);
+      trainer = std::make_unique<Trainer>(*x, *store);
+      trainer->restore(*checkpoint);
+      std::printf("resume %s from %s (step %lld)\n", dir.c_str(), checkpoint->filename().c_str(), static_cast<long long>(from));
+    } else {
+      store = std::make_unique<RunStore>(dir, RunStore::Mode::resume, 0);
+      trainer = std::make_unique<Trainer>(*x, *store);
+      std::printf("resume %s: no checkpoint yet, starting from step 0\n", dir.c_str());
     }
-    std::printf("  metrics: %s\n", (dir / "metrics.csv").c_str());
+    store->log("resume from step " + std::to_string(from));
+    std::fflush(stdout);
+    print_summary(trainer->run(), dir);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "\nerror: %s\n", e.what());
     return kExitFailure;
@@ -184,6 +245,7 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
   if (cl.command == "run") return cmd_run(cl);
+  if (cl.command == "resume") return cmd_resume(cl);
   if (cl.command == "plugins") return cmd_plugins(cl);
   if (cl.command == "check") return cmd_check(cl);
   if (cl.command == "version") {

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <stdexcept>
 
@@ -12,16 +13,49 @@ namespace fs = std::filesystem;
 
 namespace xplore::kernel {
 
-RunStore::RunStore(fs::path dir, bool replace) : dir_(std::move(dir)) {
-  if (fs::exists(dir_ / "metrics.csv") || fs::exists(dir_ / "manifest.resolved.toml")) {
-    if (!replace)
-      throw std::runtime_error("run folder " + dir_.string() +
-                               " already holds a run; pass --force to replace it, or choose another run.name or seed");
+RunStore::RunStore(fs::path dir, Mode mode, std::int64_t resume_step) : dir_(std::move(dir)) {
+  const bool has_run = fs::exists(dir_ / "metrics.csv") || fs::exists(dir_ / "manifest.resolved.toml");
+  if (mode == Mode::create && has_run)
+    throw std::runtime_error("run folder " + dir_.string() +
+                             " already holds a run; pass --force to replace it, `xplore resume` it, or choose another "
+                             "run.name or seed");
+  if (mode == Mode::replace && has_run) {
     for (const char* f : {"metrics.csv", "manifest.resolved.toml", "log.txt"}) fs::remove(dir_ / f);
+    fs::remove_all(dir_ / "checkpoints");
   }
   fs::create_directories(dir_);
-  metrics_ = std::fopen((dir_ / "metrics.csv").c_str(), "w");
-  log_ = std::fopen((dir_ / "log.txt").c_str(), "w");
+  if (mode == Mode::resume) {
+    // keep the header and the rows up to the checkpoint's step; later rows are redone
+    std::FILE* old = std::fopen((dir_ / "metrics.csv").c_str(), "r");
+    std::string kept;
+    if (old) {
+      char line[1 << 16];
+      bool header = true;
+      while (std::fgets(line, sizeof line, old)) {
+        if (header) {
+          std::string h(line);
+          if (!h.empty() && h.back() == '\n') h.pop_back();
+          for (std::size_t start = 0;;) {
+            const auto comma = h.find(',', start);
+            columns_.push_back(h.substr(start, comma - start));
+            if (comma == std::string::npos) break;
+            start = comma + 1;
+          }
+          kept += line;
+          header = false;
+          continue;
+        }
+        if (std::atoll(line) <= resume_step) kept += line;
+      }
+      std::fclose(old);
+    }
+    write_file("metrics.csv", kept);
+    metrics_ = std::fopen((dir_ / "metrics.csv").c_str(), "a");
+    log_ = std::fopen((dir_ / "log.txt").c_str(), "a");
+  } else {
+    metrics_ = std::fopen((dir_ / "metrics.csv").c_str(), "w");
+    log_ = std::fopen((dir_ / "log.txt").c_str(), "w");
+  }
   if (!metrics_ || !log_) throw std::runtime_error("cannot write into run folder " + dir_.string());
 }
 
@@ -33,6 +67,7 @@ RunStore::~RunStore() {
 void RunStore::write_file(const std::string& name, const std::string& content) const {
   const fs::path final_path = dir_ / name;
   const fs::path tmp = dir_ / (name + ".tmp");
+  fs::create_directories(final_path.parent_path());
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   if (fd < 0) throw std::runtime_error("cannot write " + tmp.string());
   std::size_t done = 0;
@@ -47,6 +82,11 @@ void RunStore::write_file(const std::string& name, const std::string& content) c
   ::fsync(fd);
   ::close(fd);
   fs::rename(tmp, final_path);
+  // the rename itself must reach the disk too
+  if (const int dfd = ::open(final_path.parent_path().c_str(), O_RDONLY | O_DIRECTORY); dfd >= 0) {
+    ::fsync(dfd);
+    ::close(dfd);
+  }
 }
 
 void RunStore::append_metrics(const std::vector<std::pair<std::string, double>>& row) {

@@ -1,6 +1,7 @@
 // A run folder on disk: resolved manifest, metrics.csv and the log.
 #pragma once
 
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -11,9 +12,13 @@ namespace xplore::kernel {
 
 class RunStore {
  public:
-  // Creates `dir` (and parents). Refuses a folder that already holds a run unless
-  // `replace` is set, in which case the old run's files are removed.
-  RunStore(std::filesystem::path dir, bool replace);
+  enum class Mode {
+    create,   // a new run; refuses a folder that already holds one
+    replace,  // a new run; removes an old run's files first
+    resume,   // an existing run; metrics rows after `resume_step` are dropped
+  };
+  // Opens the run folder `dir` (created with its parents when new).
+  RunStore(std::filesystem::path dir, Mode mode, std::int64_t resume_step = 0);
   ~RunStore();
   RunStore(const RunStore&) = delete;
   RunStore& operator=(const RunStore&) = delete;

@@ -1,27 +1,21 @@
-// The trainer loop as DESIGN.md draws it.
+// The trainer loop as DESIGN.md draws it, with exact checkpoints.
 #include "trainer.h"
 
 #include <unistd.h>
 
-#include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <deque>
-#include <functional>
+#include <fstream>
+#include <iterator>
+
+namespace fs = std::filesystem;
 
 namespace xplore::kernel {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-// One behaviour actor: its env, the observation it holds and its episode bookkeeping.
-struct Actor {
-  Env* env = nullptr;
-  ReplayBuffer* stream = nullptr;
-  std::vector<float> obs, next_obs, action;
-  double episode_return = 0;
-  int episode_steps = 0;
-};
+constexpr int kCheckpointsKept = 2;
 
 void random_action(const Space& s, Rng& rng, std::span<float> out) {
   if (s.is_discrete()) {
@@ -31,19 +25,105 @@ void random_action(const Space& s, Rng& rng, std::span<float> out) {
   for (std::size_t i = 0; i < out.size(); ++i) out[i] = rng.uniform(s.low()[i], s.high()[i]);
 }
 
-std::string env_failure(const Experiment& x, const char* what, std::int64_t step, const std::exception& e) {
-  return describe(x.env_ref) + ": " + what + " failed at step " + std::to_string(step) + ": " + e.what();
+std::string format_duration(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "?";
+  const long s = static_cast<long>(seconds + 0.5);
+  char buf[32];
+  if (s >= 3600) std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
+  else std::snprintf(buf, sizeof buf, "%ld:%02ld", s / 60, s % 60);
+  return buf;
+}
+
+fs::path checkpoint_dir(const fs::path& run_dir) { return run_dir / "checkpoints"; }
+
+std::vector<fs::path> checkpoints_newest_first(const fs::path& run_dir) {
+  std::vector<fs::path> files;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(checkpoint_dir(run_dir), ec))
+    if (e.path().extension() == ".ckpt") files.push_back(e.path());
+  std::sort(files.rbegin(), files.rend());  // names hold zero-padded steps
+  return files;
+}
+
+std::vector<std::uint8_t> read_bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+}  // namespace
+
+Trainer::Trainer(Experiment& x, RunStore& store) : x_(x), store_(store) {
+  const auto& spec = x_.spec;
+  const std::size_t obs_dim = spec.observation.dim(), act_dim = spec.action.dim();
+  tty_ = ::isatty(STDOUT_FILENO);
+  actors_.resize(x_.actor_envs.size());
+  for (std::size_t i = 0; i < actors_.size(); ++i) {
+    auto& a = actors_[i];
+    a.env = x_.actor_envs[i].get();
+    a.stream = x_.streams[i].get();
+    a.obs.resize(obs_dim);
+    a.next_obs.resize(obs_dim);
+    a.action.resize(act_dim);
+    streams_.push_back(a.stream);
+    reset_actor(i);
+  }
+  warmup_rng_ = x_.root.derive("warmup");
+  batch_.resize(static_cast<std::size_t>(x_.trainer.batch_size), obs_dim, act_dim);
+  next_checkpoint_ = x_.trainer.checkpoint_every;
+}
+
+// Every training episode gets its own seed from (actor, episode number), so an episode
+// is the same whether or not the run was interrupted before it.
+void Trainer::reset_actor(std::size_t i) {
+  auto& a = actors_[i];
+  Rng seed = x_.root.derive("env").derive(static_cast<std::uint64_t>(i)).derive(a.episode_index);
+  try {
+    a.env->reset(seed.next_u64(), a.obs);
+  } catch (const std::exception& e) {
+    throw ComponentError(describe(x_.env_ref) + ": reset failed at step " + std::to_string(step_) + ": " + e.what());
+  }
+  ++a.episode_index;
+  a.episode_return = 0;
+  a.episode_steps = 0;
+}
+
+void Trainer::act_and_store(std::size_t i) {
+  auto& a = actors_[i];
+  const auto& spec = x_.spec;
+  if (step_ <= x_.trainer.warmup_steps) random_action(spec.action, warmup_rng_, a.action);
+  else x_.explorer->act(static_cast<int>(i), a.obs, a.action);
+  StepResult r;
+  try {
+    r = a.env->step(a.action, a.next_obs);
+  } catch (const std::exception& e) {
+    throw ComponentError(describe(x_.env_ref) + ": step failed at step " + std::to_string(step_) + ": " + e.what());
+  }
+  ++a.episode_steps;
+  if (a.episode_steps >= spec.max_episode_steps) r.truncated = true;  // the kernel's time limit
+  a.stream->add(a.obs, a.action, r.reward, a.next_obs, r.terminated);
+  x_.explorer->observe(static_cast<int>(i), TransitionView{a.obs, a.action, r.reward, a.next_obs, r.terminated, r.truncated});
+  a.episode_return += r.reward;
+  if (r.terminated || r.truncated) {
+    if (i == 0) {
+      ++episodes_;
+      recent_returns_.push_back(a.episode_return);
+      if (recent_returns_.size() > 10) recent_returns_.pop_front();
+    }
+    reset_actor(i);
+  } else {
+    std::swap(a.obs, a.next_obs);
+  }
 }
 
 // Greedy episodes on the eval env with fixed seeds (the same at every evaluation, so
 // curves compare like with like). Never touches training statistics.
-EvalResult evaluate(Experiment& x, const std::function<void(std::span<const float>, std::span<float>)>& policy) {
-  Env& env = *x.eval_env;
-  const auto& spec = x.spec;
+EvalResult Trainer::evaluate(const std::function<void(std::span<const float>, std::span<float>)>& policy) {
+  Env& env = *x_.eval_env;
+  const auto& spec = x_.spec;
   std::vector<float> obs(spec.observation.dim()), action(spec.action.dim());
-  const Rng seeds = x.root.derive("eval");
+  const Rng seeds = x_.root.derive("eval");
   double sum = 0, sum_sq = 0, successes = 0, success_known = 0;
-  const auto n = x.trainer.eval_episodes;
+  const auto n = x_.trainer.eval_episodes;
   for (std::int64_t k = 0; k < n; ++k) {
     Rng episode_seed = seeds.derive(static_cast<std::uint64_t>(k));
     env.reset(episode_seed.next_u64(), obs);
@@ -70,173 +150,212 @@ EvalResult evaluate(Experiment& x, const std::function<void(std::span<const floa
   return e;
 }
 
-std::string format_duration(double seconds) {
-  if (!std::isfinite(seconds) || seconds < 0) return "?";
-  const long s = static_cast<long>(seconds + 0.5);
-  char buf[32];
-  if (s >= 3600) std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
-  else std::snprintf(buf, sizeof buf, "%ld:%02ld", s / 60, s % 60);
-  return buf;
+void Trainer::evaluate_and_record() {
+  const auto policies = x_.explorer->eval_policies();
+  std::vector<std::pair<std::string, double>> row;
+  const double wall = wall_before_ + std::chrono::duration<double>(Clock::now() - start_).count();
+  row.emplace_back("step", static_cast<double>(step_));
+  row.emplace_back("env_steps", static_cast<double>(step_ * static_cast<std::int64_t>(actors_.size())));
+  row.emplace_back("episodes", static_cast<double>(episodes_));
+  row.emplace_back("wall_time_s", wall);
+  row.emplace_back("steps_per_s", wall > 0 ? static_cast<double>(step_) / wall : 0.0);
+  double train_return = std::nan("");
+  if (!recent_returns_.empty()) {
+    train_return = 0;
+    for (double r : recent_returns_) train_return += r;
+    train_return /= static_cast<double>(recent_returns_.size());
+  }
+  row.emplace_back("train_return", train_return);
+  summary_.final_eval.clear();
+  const EvalResult main = evaluate([&](auto obs, auto act) { x_.learner->act(obs, ActMode::greedy, act); });
+  summary_.final_eval.emplace_back("learner", main);
+  row.emplace_back("eval_return", main.mean_return);
+  row.emplace_back("eval_return_std", main.std_return);
+  row.emplace_back("eval_success", main.success_rate);
+  for (int p = 0; p < static_cast<int>(policies.size()); ++p) {
+    const EvalResult e = evaluate([&](auto obs, auto act) { x_.explorer->eval_act(p, obs, act); });
+    summary_.final_eval.emplace_back(policies[p], e);
+    row.emplace_back(policies[p] + "/eval_return", e.mean_return);
+    row.emplace_back(policies[p] + "/eval_success", e.success_rate);
+  }
+  Metrics m;
+  x_.learner->report(m);
+  for (const auto& [k, v] : m.values()) row.emplace_back("learner/" + k, v);
+  m.clear();
+  x_.explorer->report(m);
+  for (const auto& [k, v] : m.values()) row.emplace_back("explorer/" + k, v);
+  store_.append_metrics(row);
+
+  char line[256];
+  std::snprintf(line, sizeof line, "eval  step %lld  return %.1f +/- %.1f", static_cast<long long>(step_),
+                main.mean_return, main.std_return);
+  std::string text = line;
+  if (!std::isnan(main.success_rate))
+    text += "  success " + std::to_string(static_cast<int>(main.success_rate * 100 + 0.5)) + "%";
+  for (std::size_t p = 0; p < policies.size(); ++p) {
+    std::snprintf(line, sizeof line, "  %s %.1f", policies[p].c_str(), summary_.final_eval[p + 1].second.mean_return);
+    text += line;
+  }
+  std::snprintf(line, sizeof line, "%.1f", main.mean_return);
+  last_eval_ = line;
+  store_.log(text);
+  if (tty_) std::printf("\r\033[K");
+  std::printf("%s\n", text.c_str());
+  std::fflush(stdout);
 }
 
-}  // namespace
-
-TrainSummary train(Experiment& x, RunStore& store) {
-  const auto& tr = x.trainer;
-  const auto& spec = x.spec;
-  const std::size_t obs_dim = spec.observation.dim(), act_dim = spec.action.dim();
-  const bool tty = ::isatty(STDOUT_FILENO);
-
-  std::vector<Actor> actors(x.actor_envs.size());
-  std::vector<ReplayBuffer*> streams;
-  for (std::size_t i = 0; i < actors.size(); ++i) {
-    auto& a = actors[i];
-    a.env = x.actor_envs[i].get();
-    a.stream = x.streams[i].get();
-    a.obs.resize(obs_dim);
-    a.next_obs.resize(obs_dim);
-    a.action.resize(act_dim);
-    streams.push_back(a.stream);
-    Rng env_seed = x.root.derive("env").derive(static_cast<std::uint64_t>(i));
-    try {
-      a.env->reset(env_seed.next_u64(), a.obs);
-    } catch (const std::exception& e) {
-      throw ComponentError(env_failure(x, "reset", 0, e));
-    }
+// A checkpoint is exact when every env can save its state, or when every actor has just
+// started an episode (the next episodes' seeds follow from their numbers).
+bool Trainer::can_checkpoint_now() const {
+  for (const auto& a : actors_) {
+    if (a.episode_steps == 0) continue;
+    ArchiveWriter probe;
+    if (!a.env->save_state(probe)) return false;
   }
-  Rng warmup_rng = x.root.derive("warmup");
-  Batch batch(static_cast<std::size_t>(tr.batch_size), obs_dim, act_dim);
+  return true;
+}
 
-  std::int64_t episodes = 0;
-  std::deque<double> recent_returns;  // actor 0's last training episodes
-  const auto start = Clock::now();
-  auto last_progress = start;
-  std::int64_t last_progress_step = 0;
-  double rate = 0;
-  std::string last_eval = "-";
-  TrainSummary summary;
-
-  const auto policies = x.explorer->eval_policies();
-  auto run_evaluation = [&](std::int64_t step) {
-    std::vector<std::pair<std::string, double>> row;
-    const double wall = std::chrono::duration<double>(Clock::now() - start).count();
-    row.emplace_back("step", static_cast<double>(step));
-    row.emplace_back("env_steps", static_cast<double>(step * static_cast<std::int64_t>(actors.size())));
-    row.emplace_back("episodes", static_cast<double>(episodes));
-    row.emplace_back("wall_time_s", wall);
-    row.emplace_back("steps_per_s", wall > 0 ? static_cast<double>(step) / wall : 0.0);
-    double train_return = std::nan("");
-    if (!recent_returns.empty()) {
-      train_return = 0;
-      for (double r : recent_returns) train_return += r;
-      train_return /= static_cast<double>(recent_returns.size());
+void Trainer::write_checkpoint() {
+  ArchiveWriter w;
+  auto k = w.scope("kernel");
+  k.put_u64("step", static_cast<std::uint64_t>(step_));
+  k.put_u64("episodes", static_cast<std::uint64_t>(episodes_));
+  const std::vector<double> recent(recent_returns_.begin(), recent_returns_.end());
+  k.put_doubles("recent_returns", recent);
+  k.put_f64("wall_seconds", wall_before_ + std::chrono::duration<double>(Clock::now() - start_).count());
+  k.put_rng("warmup_rng", warmup_rng_);
+  for (std::size_t i = 0; i < actors_.size(); ++i) {
+    const auto& a = actors_[i];
+    auto s = w.scope("actor" + std::to_string(i));
+    s.put_floats("obs", a.obs);
+    s.put_f64("episode_return", a.episode_return);
+    s.put_u64("episode_steps", static_cast<std::uint64_t>(a.episode_steps));
+    s.put_u64("episode_index", a.episode_index);
+    if (a.episode_steps > 0) {
+      auto e = s.scope("env");
+      a.env->save_state(e);
     }
-    row.emplace_back("train_return", train_return);
-    summary.final_eval.clear();
-    EvalResult main = evaluate(x, [&](auto obs, auto act) { x.learner->act(obs, ActMode::greedy, act); });
-    summary.final_eval.emplace_back("learner", main);
-    row.emplace_back("eval_return", main.mean_return);
-    row.emplace_back("eval_return_std", main.std_return);
-    row.emplace_back("eval_success", main.success_rate);
-    for (int p = 0; p < static_cast<int>(policies.size()); ++p) {
-      EvalResult e = evaluate(x, [&](auto obs, auto act) { x.explorer->eval_act(p, obs, act); });
-      summary.final_eval.emplace_back(policies[p], e);
-      row.emplace_back(policies[p] + "/eval_return", e.mean_return);
-      row.emplace_back(policies[p] + "/eval_success", e.success_rate);
-    }
-    Metrics m;
-    x.learner->report(m);
-    for (const auto& [k, v] : m.values()) row.emplace_back("learner/" + k, v);
-    m.clear();
-    x.explorer->report(m);
-    for (const auto& [k, v] : m.values()) row.emplace_back("explorer/" + k, v);
-    store.append_metrics(row);
+    auto r = w.scope("stream" + std::to_string(i));
+    a.stream->save(r);
+  }
+  auto l = w.scope("learner");
+  x_.learner->save(l);
+  auto e = w.scope("explorer");
+  x_.explorer->save(e);
 
-    char line[256];
-    std::snprintf(line, sizeof line, "eval  step %lld  return %.1f +/- %.1f", static_cast<long long>(step),
-                  main.mean_return, main.std_return);
-    std::string text = line;
-    if (!std::isnan(main.success_rate)) text += "  success " + std::to_string(static_cast<int>(main.success_rate * 100 + 0.5)) + "%";
-    for (std::size_t p = 0; p < policies.size(); ++p) {
-      std::snprintf(line, sizeof line, "  %s %.1f", policies[p].c_str(), summary.final_eval[p + 1].second.mean_return);
-      text += line;
-    }
-    std::snprintf(line, sizeof line, "%.1f", main.mean_return);
-    last_eval = line;
-    store.log(text);
-    if (tty) std::printf("\r\033[K");
-    std::printf("%s\n", text.c_str());
-    std::fflush(stdout);
-  };
+  char name[64];
+  std::snprintf(name, sizeof name, "step-%012lld.ckpt", static_cast<long long>(step_));
+  const auto t0 = Clock::now();
+  const auto bytes = w.serialize();
+  store_.write_file(std::string("checkpoints/") + name, std::string(bytes.begin(), bytes.end()));
+  const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  // keep the newest few: an older one is the fallback when the newest is damaged
+  const auto all = checkpoints_newest_first(store_.dir());
+  for (std::size_t i = kCheckpointsKept; i < all.size(); ++i) fs::remove(all[i]);
+  char line[160];
+  std::snprintf(line, sizeof line, "checkpoint  step %lld  %.1f MiB in %.2f s", static_cast<long long>(step_),
+                static_cast<double>(bytes.size()) / (1 << 20), seconds);
+  store_.log(line);
+}
 
-  for (std::int64_t step = 1; step <= tr.total_steps; ++step) {
+void Trainer::restore(const fs::path& checkpoint) {
+  const auto bytes = read_bytes(checkpoint);
+  ArchiveReader in;
+  try {
+    in = ArchiveReader::parse(bytes);
+  } catch (const ArchiveError& e) {
+    throw ArchiveError(checkpoint.string() + ": " + e.what());
+  }
+  const auto k = in.scope("kernel");
+  step_ = static_cast<std::int64_t>(k.get_u64("step"));
+  episodes_ = static_cast<std::int64_t>(k.get_u64("episodes"));
+  const auto recent = k.get_double_vector("recent_returns");
+  recent_returns_.assign(recent.begin(), recent.end());
+  wall_before_ = k.get_f64("wall_seconds");
+  k.get_rng("warmup_rng", warmup_rng_);
+  for (std::size_t i = 0; i < actors_.size(); ++i) {
+    auto& a = actors_[i];
+    const auto s = in.scope("actor" + std::to_string(i));
+    s.get_floats("obs", a.obs);
+    a.episode_return = s.get_f64("episode_return");
+    a.episode_steps = static_cast<std::int64_t>(s.get_u64("episode_steps"));
+    a.episode_index = s.get_u64("episode_index");
+    if (a.episode_steps > 0) {
+      a.env->load_state(s.scope("env"));
+    } else {
+      // the episode had just begun: begin it again with its own seed
+      --a.episode_index;
+      reset_actor(i);
+    }
+    a.stream->load(in.scope("stream" + std::to_string(i)));
+  }
+  x_.learner->load(in.scope("learner"));
+  x_.explorer->load(in.scope("explorer"));
+  next_checkpoint_ = step_ + x_.trainer.checkpoint_every;
+}
+
+void Trainer::print_progress() {
+  const auto now = Clock::now();
+  const double since = std::chrono::duration<double>(now - last_progress_).count();
+  if (since < (tty_ ? 0.5 : 10.0)) return;
+  const double rate = static_cast<double>(step_ - last_progress_step_) / since;
+  last_progress_ = now;
+  last_progress_step_ = step_;
+  const double eta = rate > 0 ? static_cast<double>(x_.trainer.total_steps - step_) / rate : NAN;
+  const auto total = static_cast<long long>(x_.trainer.total_steps);
+  if (tty_)
+    std::printf("\r\033[K[%lld/%lld] %.0f steps/s  ETA %s  last eval %s", static_cast<long long>(step_), total, rate,
+                format_duration(eta).c_str(), last_eval_.c_str());
+  else
+    std::printf("progress  step %lld/%lld  %.0f steps/s  ETA %s  last eval %s\n", static_cast<long long>(step_), total,
+                rate, format_duration(eta).c_str(), last_eval_.c_str());
+  std::fflush(stdout);
+}
+
+TrainSummary Trainer::run() {
+  const auto& tr = x_.trainer;
+  start_ = last_progress_ = Clock::now();
+  last_progress_step_ = step_;
+  while (step_ < tr.total_steps) {
+    ++step_;
     // each actor acts once; its transition goes to its own stream
-    for (std::size_t i = 0; i < actors.size(); ++i) {
-      auto& a = actors[i];
-      if (step <= tr.warmup_steps) random_action(spec.action, warmup_rng, a.action);
-      else x.explorer->act(static_cast<int>(i), a.obs, a.action);
-      StepResult r;
-      try {
-        r = a.env->step(a.action, a.next_obs);
-      } catch (const std::exception& e) {
-        throw ComponentError(env_failure(x, "step", step, e));
-      }
-      ++a.episode_steps;
-      if (a.episode_steps >= spec.max_episode_steps) r.truncated = true;  // the kernel's time limit
-      a.stream->add(a.obs, a.action, r.reward, a.next_obs, r.terminated);
-      x.explorer->observe(static_cast<int>(i), TransitionView{a.obs, a.action, r.reward, a.next_obs, r.terminated, r.truncated});
-      a.episode_return += r.reward;
-      if (r.terminated || r.truncated) {
-        if (i == 0) {
-          ++episodes;
-          recent_returns.push_back(a.episode_return);
-          if (recent_returns.size() > 10) recent_returns.pop_front();
-        }
-        a.episode_return = 0;
-        a.episode_steps = 0;
-        try {
-          a.env->reset(std::nullopt, a.obs);
-        } catch (const std::exception& e) {
-          throw ComponentError(env_failure(x, "reset", step, e));
-        }
-      } else {
-        std::swap(a.obs, a.next_obs);
-      }
-    }
+    for (std::size_t i = 0; i < actors_.size(); ++i) act_and_store(i);
 
     // after warm-up, every train_every iterations
-    if (step > tr.warmup_steps && step % tr.train_every == 0) {
+    if (step_ > tr.warmup_steps && step_ % tr.train_every == 0) {
       for (std::int64_t u = 0; u < tr.updates_per_train; ++u) {
-        x.explorer->make_batch(streams, batch);
-        x.learner->update(batch);
-        x.explorer->update(streams);
+        x_.explorer->make_batch(streams_, batch_);
+        x_.learner->update(batch_);
+        x_.explorer->update(streams_);
       }
     }
 
-    if (step % tr.eval_every == 0 || step == tr.total_steps) run_evaluation(step);
+    if (step_ % tr.eval_every == 0 || step_ == tr.total_steps) evaluate_and_record();
+    if (tr.checkpoint_every > 0 && step_ >= next_checkpoint_ && step_ < tr.total_steps && can_checkpoint_now()) {
+      write_checkpoint();
+      next_checkpoint_ = step_ + tr.checkpoint_every;
+    }
+    if (tr.progress) print_progress();
+  }
+  summary_.steps = step_;
+  summary_.wall_seconds = wall_before_ + std::chrono::duration<double>(Clock::now() - start_).count();
+  return summary_;
+}
 
-    if (tr.progress) {
-      const auto now = Clock::now();
-      const double since = std::chrono::duration<double>(now - last_progress).count();
-      if (since >= (tty ? 0.5 : 10.0)) {
-        rate = static_cast<double>(step - last_progress_step) / since;
-        last_progress = now;
-        last_progress_step = step;
-        const double eta = rate > 0 ? static_cast<double>(tr.total_steps - step) / rate : NAN;
-        if (tty) {
-          std::printf("\r\033[K[%lld/%lld] %.0f steps/s  ETA %s  last eval %s", static_cast<long long>(step),
-                      static_cast<long long>(tr.total_steps), rate, format_duration(eta).c_str(), last_eval.c_str());
-        } else {
-          std::printf("progress  step %lld/%lld  %.0f steps/s  ETA %s  last eval %s\n", static_cast<long long>(step),
-                      static_cast<long long>(tr.total_steps), rate, format_duration(eta).c_str(), last_eval.c_str());
-        }
-        std::fflush(stdout);
-      }
+std::optional<fs::path> latest_checkpoint(const fs::path& run_dir) {
+  for (const auto& p : checkpoints_newest_first(run_dir)) {
+    try {
+      ArchiveReader::parse(read_bytes(p));
+      return p;
+    } catch (const ArchiveError& e) {
+      std::fprintf(stderr, "warning: checkpoint %s is unreadable (%s); trying an older one\n", p.c_str(), e.what());
     }
   }
-  summary.steps = tr.total_steps;
-  summary.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  return summary;
+  return std::nullopt;
+}
+
+std::int64_t checkpoint_step(const fs::path& checkpoint) {
+  return static_cast<std::int64_t>(ArchiveReader::parse(read_bytes(checkpoint)).scope("kernel").get_u64("step"));
 }
 
 }  // namespace xplore::kernel

@@ -1,7 +1,13 @@
 // The trainer loop: actors gather, the explorer mixes and shapes, the learner trains,
-// evaluation runs on separate envs and writes one metrics row each time.
+// evaluation runs on separate envs and writes one metrics row each time; checkpoints
+// hold everything needed to continue exactly.
 #pragma once
 
+#include <chrono>
+#include <deque>
+#include <functional>
+#include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,7 +28,60 @@ struct TrainSummary {
   std::vector<std::pair<std::string, EvalResult>> final_eval;  // "learner", then explorer policies
 };
 
-// Runs the whole budget. Exceptions from components carry their names (ComponentError).
-TrainSummary train(Experiment& x, RunStore& store);
+class Trainer {
+ public:
+  Trainer(Experiment& x, RunStore& store);
+
+  // Restores a checkpoint written by this trainer's kind of run; afterwards run() goes on
+  // from the checkpoint's step.
+  void restore(const std::filesystem::path& checkpoint);
+
+  // Runs to the end of the budget. Exceptions from components carry their names.
+  TrainSummary run();
+
+  std::int64_t step() const { return step_; }
+
+ private:
+  struct Actor {
+    Env* env = nullptr;
+    ReplayBuffer* stream = nullptr;
+    std::vector<float> obs, next_obs, action;
+    double episode_return = 0;
+    std::int64_t episode_steps = 0;
+    std::uint64_t episode_index = 0;  // episodes started; seeds the next reset
+  };
+
+  void reset_actor(std::size_t i);
+  void act_and_store(std::size_t i);
+  void evaluate_and_record();
+  EvalResult evaluate(const std::function<void(std::span<const float>, std::span<float>)>& policy);
+  bool can_checkpoint_now() const;
+  void write_checkpoint();
+  void print_progress();
+
+  Experiment& x_;
+  RunStore& store_;
+  std::vector<Actor> actors_;
+  std::vector<ReplayBuffer*> streams_;
+  Batch batch_;
+  Rng warmup_rng_;
+  std::int64_t step_ = 0;
+  std::int64_t episodes_ = 0;
+  std::deque<double> recent_returns_;
+  std::int64_t next_checkpoint_ = 0;
+  double wall_before_ = 0;  // wall seconds of earlier sessions of this run
+  std::chrono::steady_clock::time_point start_, last_progress_;
+  std::int64_t last_progress_step_ = 0;
+  std::string last_eval_ = "-";
+  TrainSummary summary_;
+  bool tty_ = false;
+};
+
+// The newest checkpoint of a run folder that reads back, trying older ones when the
+// newest is corrupt (each refusal is reported on stderr). Empty when there is none.
+std::optional<std::filesystem::path> latest_checkpoint(const std::filesystem::path& run_dir);
+
+// The step a checkpoint was written at (the file must be a readable checkpoint).
+std::int64_t checkpoint_step(const std::filesystem::path& checkpoint);
 
 }  // namespace xplore::kernel

@@ -204,6 +204,12 @@ std::vector<float> ArchiveReader::get_float_vector(std::string_view name) const 
   if (!v.empty()) std::memcpy(v.data(), b.data(), b.size());
   return v;
 }
+std::vector<double> ArchiveReader::get_double_vector(std::string_view name) const {
+  const auto& b = entry(name, kDoubles, 8).bytes;
+  std::vector<double> v(b.size() / 8);
+  if (!v.empty()) std::memcpy(v.data(), b.data(), b.size());
+  return v;
+}
 std::uint64_t ArchiveReader::get_u64(std::string_view name) const {
   std::uint64_t v;
   get_u64s(name, {&v, 1});

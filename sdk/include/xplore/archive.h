@@ -64,6 +64,7 @@ class ArchiveReader {
   void get_doubles(std::string_view name, std::span<double> out) const;
   void get_u64s(std::string_view name, std::span<std::uint64_t> out) const;
   std::vector<float> get_float_vector(std::string_view name) const;
+  std::vector<double> get_double_vector(std::string_view name) const;
   std::uint64_t get_u64(std::string_view name) const;
   double get_f64(std::string_view name) const;
   std::string get_string(std::string_view name) const;

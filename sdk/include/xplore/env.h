@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "xplore/archive.h"
 #include "xplore/space.h"
 
 namespace xplore {
@@ -61,6 +62,19 @@ class Env {
   // Applies an action and writes the next observation. Throws EnvUsageError before the
   // first reset and after an episode has ended.
   virtual StepResult step(std::span<const float> action, std::span<float> observation) = 0;
+
+  // Optional: the env's whole state mid-episode (physics, step count, RNG), so a run can
+  // checkpoint at any step. Return false when unsupported; the kernel then checkpoints
+  // only when every actor is between episodes (it seeds every episode itself).
+  virtual bool save_state(ArchiveWriter& out) const {
+    (void)out;
+    return false;
+  }
+  // Restores what save_state wrote; only called for envs whose save_state returned true.
+  virtual void load_state(const ArchiveReader& in) {
+    (void)in;
+    throw EnvUsageError("load_state: this env does not save its state");
+  }
 
   // Goal environments: the reward step would give for these goals.
   virtual float compute_reward(std::span<const float> achieved, std::span<const float> desired) const {

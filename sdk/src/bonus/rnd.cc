@@ -18,7 +18,9 @@ std::vector<int> layer_sizes(std::size_t obs_dim, const RndConfig& c) {
 }
 
 // He-uniform weights (bound sqrt(6 / fan_in)) on the hidden layers, LeCun-uniform
-// (sqrt(3 / fan_in)) on the output layer, zero biases: unit-scale outputs through ReLUs
+// (sqrt(3 / fan_in)) on the output layer: unit-scale outputs through ReLUs. Biases are
+// uniform in +-1/sqrt(fan_in), not zero, so that the mean observation (a normalised 0)
+// is not a point where both networks start out agreeing exactly.
 void init_network(nn::Mlp& net, Rng rng) {
   const auto& sizes = net.sizes();
   const int layers = static_cast<int>(sizes.size()) - 1;
@@ -26,7 +28,8 @@ void init_network(nn::Mlp& net, Rng rng) {
     const float gain = l + 1 < layers ? 6.0f : 3.0f;
     const float bound = std::sqrt(gain / static_cast<float>(sizes[l]));
     for (float& w : net.weight(l)) w = rng.uniform(-bound, bound);
-    for (float& b : net.bias(l)) b = 0.0f;
+    const float bias_bound = 1.0f / std::sqrt(static_cast<float>(sizes[l]));
+    for (float& b : net.bias(l)) b = rng.uniform(-bias_bound, bias_bound);
   }
 }
 

@@ -34,9 +34,10 @@ struct RndConfig {
 };
 
 // A fixed random target network, a trained predictor, and the running mean and std that
-// normalise their input. Both networks start He-uniform with zero biases (the role of
-// RND's orthogonal sqrt(2) initialisation: the target's output keeps an O(1) scale);
-// the target and predictor draw from the sub-streams "target" and "predictor".
+// normalise their input. Both networks start with He-uniform weights (the role of RND's
+// orthogonal sqrt(2) initialisation: the target's output keeps an O(1) scale) and small
+// uniform biases; the target and predictor draw from the sub-streams "target" and
+// "predictor".
 class RndBonus {
  public:
   // Builds both networks for observations of obs_dim floats; throws std::invalid_argument
