@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config git ca-certificates
-  libeigen3-dev libboost-dev libtomlplusplus-dev
+  libeigen3-dev libboost-dev libtomlplusplus-dev libmujoco-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 

@@ -9,6 +9,7 @@ add_library(xplore_sdk SHARED
   src/rng.cc
   src/space.cc
   src/stats.cc
+  src/bonus/rnd.cc
   src/nn/cem.cc
   src/nn/mlp.cc
   src/nn/optim.cc

@@ -1,0 +1,96 @@
+// mujoco/FetchPush-v1, mujoco/FetchSlide-v1 and mujoco/FetchPickAndPlace-v1: Gym's v1
+// Fetch goal tasks on a gripper of primitives driven through a mocap weld.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+
+#include "episode.h"
+#include "sim.h"
+#include "xplore/env.h"
+#include "xplore/params.h"
+#include "xplore/rng.h"
+
+namespace xplore::mujoco {
+
+enum class FetchTask { push, slide, pick_and_place };
+
+using Vec3 = std::array<double, 3>;
+
+// The fixed figures of one task (REFERENCE.md section 6) plus our own gripper's start.
+struct FetchFigures {
+  const char* id;
+  const char* model_file;
+  bool block_gripper;      // fingers held shut, action[3] ignored
+  Vec3 home;               // the grip point at the start of every episode
+  double object_height;    // the object's resting centre height on the table
+  double obj_range;
+  double target_range;
+  Vec3 target_offset;
+  bool target_in_the_air;  // half the goals lifted by U(0, 0.45)
+  Vec3 workspace_low;      // the mocap target is clamped to this box
+  Vec3 workspace_high;
+};
+
+class Fetch : public Env {
+ public:
+  struct Config {
+    FetchTask task = FetchTask::push;
+    int max_episode_steps = 50;
+    bool dense = false;  // reward -d instead of -(d > threshold)
+    double distance_threshold = 0.05;
+    std::string model_dir;  // empty: the folder beside the plugin
+  };
+
+  static constexpr int kObservationDim = 25;
+  static constexpr int kGoalDim = 3;
+  static constexpr int kAchievedOffset = 25;
+  static constexpr int kDesiredOffset = 28;
+  static constexpr int kFlatDim = 31;
+  static constexpr int kActionDim = 4;
+  static constexpr int kSubsteps = 20;
+  static constexpr double kMaxMove = 0.05;  // metres of mocap travel per unit of action
+
+  // The figures of a task.
+  static const FetchFigures& figures(FetchTask task);
+  // The parameters a manifest may set for a task.
+  static ParamSchema schema(FetchTask task);
+  // Reads a Config for a task from parameters already validated against schema(task).
+  static Config config_from(FetchTask task, const Params& p);
+
+  // Loads the task's model; the first reset without a seed behaves as seed 0.
+  explicit Fetch(Config config);
+
+  const EnvSpec& spec() const override { return spec_; }
+  void reset(std::optional<std::uint64_t> seed, std::span<float> observation) override;
+  StepResult step(std::span<const float> action, std::span<float> observation) override;
+  float compute_reward(std::span<const float> achieved, std::span<const float> desired) const override;
+
+  // The goal of the running episode.
+  const Vec3& goal() const { return goal_; }
+  // The env step length in seconds (substeps times the model timestep).
+  double dt() const { return dt_; }
+  const mjModel* model() const { return sim_.model(); }
+  const mjData* data() const { return sim_.data(); }
+
+ private:
+  void write_observation(std::span<float> observation) const;
+
+  Config config_;
+  const FetchFigures& figures_;
+  EnvSpec spec_;
+  Sim sim_;
+  double dt_ = 0.04;
+  Rng rng_{0};
+  EpisodeGuard episode_;
+  Vec3 goal_{};
+  // addresses in the model, looked up once
+  int grip_site_ = 0, object_site_ = 0, mocap_ = 0;
+  int grip_qpos_ = 0, object_qpos_ = 0;
+  std::array<int, 2> finger_qpos_{}, finger_dof_{}, finger_actuator_{};
+};
+
+}  // namespace xplore::mujoco

@@ -1,0 +1,129 @@
+// The cheetah tasks: Gym's HalfCheetah-v2 step, reset noise and observation, and the sparse
+// rewards of VIME's SparseHalfCheetah and the QXplore paper's LocalMaxEscape.
+#include "half_cheetah.h"
+
+#include <algorithm>
+#include <limits>
+
+#include "cheetah_rewards.h"
+#include "model_files.h"
+
+namespace xplore::mujoco {
+
+const char* HalfCheetah::id(CheetahTask task) {
+  switch (task) {
+    case CheetahTask::run: return "mujoco/HalfCheetah-v2";
+    case CheetahTask::sparse: return "mujoco/SparseHalfCheetah-v1";
+    case CheetahTask::local_max_escape: return "mujoco/LocalMaxEscape-v1";
+  }
+  return "mujoco/HalfCheetah-v2";
+}
+
+ParamSchema HalfCheetah::schema(CheetahTask task) {
+  ParamSchema s;
+  const std::int64_t default_steps = task == CheetahTask::run ? 1000 : 500;
+  s.add_int("max_episode_steps", default_steps, "steps after which the episode is truncated").at_least(1);
+  s.add_real("reset_noise_scale", 0.1,
+             "start noise: qpos + U(-scale, scale), qvel + scale * N(0, 1) (Gym's 0.1)")
+      .range(0.0, 10.0);
+  if (task == CheetahTask::sparse) {
+    s.add_real("goal_x", 5.0, "the reward is 1 while the torso's x is strictly beyond this").range(0.0, 1000.0);
+    s.add_bool("symmetric", false, "reward |x| > goal_x (the EMI code's rule) instead of x > goal_x");
+  }
+  s.add_string("model_dir", "", "folder holding half_cheetah.xml (empty: mujoco_models beside the plugin)");
+  return s;
+}
+
+HalfCheetah::Config HalfCheetah::config_from(CheetahTask task, const Params& p) {
+  Config c;
+  c.task = task;
+  c.max_episode_steps = static_cast<int>(p.get_int("max_episode_steps"));
+  c.reset_noise_scale = p.get_real("reset_noise_scale");
+  if (task == CheetahTask::sparse) {
+    c.goal_x = p.get_real("goal_x");
+    c.symmetric = p.get_bool("symmetric");
+  }
+  c.model_dir = p.get_string("model_dir");
+  return c;
+}
+
+HalfCheetah::HalfCheetah(Config config)
+    : config_(std::move(config)), sim_(find_model(kModelFile, config_.model_dir)), episode_(id(config_.task)) {
+  const mjModel* m = sim_.model();
+  if (m->nq != 9 || m->nv != 9 || m->nu != kActionDim) {
+    throw std::runtime_error(std::string(kModelFile) + ": expected nq 9, nv 9, nu 6; found nq " +
+                             std::to_string(m->nq) + ", nv " + std::to_string(m->nv) + ", nu " +
+                             std::to_string(m->nu));
+  }
+  dt_ = m->opt.timestep * kFrameSkip;
+  // Gym's Box(-inf, inf) observation; Xplore's boxes are bounded, so the float range
+  const float big = std::numeric_limits<float>::max();
+  spec_.observation = Space::box(kObservationDim, -big, big);
+  spec_.action = Space::box(kActionDim, -1.0f, 1.0f);
+  spec_.max_episode_steps = config_.max_episode_steps;
+}
+
+void HalfCheetah::reset(std::optional<std::uint64_t> seed, std::span<float> observation) {
+  episode_.check_size("observation buffer", observation.size(), kObservationDim);
+  if (seed) rng_ = Rng(*seed);
+  const mjModel* m = sim_.model();
+  mjData* d = sim_.data();
+  sim_.reset();
+  // Gym's start: qpos0 + U(-s, s) per coordinate, then qvel = s * N(0, 1)
+  const auto s = static_cast<float>(config_.reset_noise_scale);
+  for (int i = 0; i < m->nq; ++i) d->qpos[i] = m->qpos0[i] + rng_.uniform(-s, s);
+  for (int i = 0; i < m->nv; ++i) d->qvel[i] = s * rng_.normal();
+  mj_forward(m, d);
+  episode_.begin();
+  write_observation(observation);
+}
+
+StepResult HalfCheetah::step(std::span<const float> action, std::span<float> observation) {
+  episode_.check_step(action, kActionDim, observation, kObservationDim);
+  const mjModel* m = sim_.model();
+  mjData* d = sim_.data();
+
+  // actions outside the box are clipped, for the motors and for the control cost alike
+  std::array<float, kActionDim> a;
+  for (int i = 0; i < kActionDim; ++i) {
+    a[i] = std::clamp(action[i], -1.0f, 1.0f);
+    d->ctrl[i] = a[i];
+  }
+  const double x_before = x();
+  for (int k = 0; k < kFrameSkip; ++k) mj_step(m, d);
+
+  StepResult r;
+  r.reward = static_cast<float>(reward(x_before, x(), a));
+  r.truncated = episode_.count_step(config_.max_episode_steps);
+  write_observation(observation);
+  return r;
+}
+
+double HalfCheetah::reward(double x_before, double x_after, std::span<const float> action) const {
+  switch (config_.task) {
+    case CheetahTask::run: return run_reward(x_before, x_after, dt_, action);
+    case CheetahTask::sparse: return sparse_reward(x_after, config_.goal_x, config_.symmetric);
+    case CheetahTask::local_max_escape: return local_max_escape_reward(x_after);
+  }
+  return 0.0;
+}
+
+void HalfCheetah::set_state(std::span<const double> qpos, std::span<const double> qvel) {
+  if (!episode_.running()) throw EnvUsageError(episode_.env_id() + ": set_state() needs a running episode");
+  const mjModel* m = sim_.model();
+  episode_.check_size("qpos", qpos.size(), static_cast<std::size_t>(m->nq));
+  episode_.check_size("qvel", qvel.size(), static_cast<std::size_t>(m->nv));
+  mjData* d = sim_.data();
+  std::copy(qpos.begin(), qpos.end(), d->qpos);
+  std::copy(qvel.begin(), qvel.end(), d->qvel);
+  mj_forward(m, d);
+}
+
+void HalfCheetah::write_observation(std::span<float> observation) const {
+  // qpos without rootx (8 values), then all 9 velocities
+  const mjData* d = sim_.data();
+  for (int i = 1; i < 9; ++i) observation[i - 1] = static_cast<float>(d->qpos[i]);
+  for (int i = 0; i < 9; ++i) observation[8 + i] = static_cast<float>(d->qvel[i]);
+}
+
+}  // namespace xplore::mujoco

@@ -1,0 +1,14 @@
+# Google Benchmark programs: one executable per *_bench.cc, never run by CTest.
+find_package(benchmark QUIET)
+if(NOT benchmark_FOUND)
+  message(STATUS "xplore: Google Benchmark (libbenchmark-dev) not found; tests/bench is not built")
+  return()
+endif()
+
+# the MuJoCo plugin against a raw mj_step loop on the same model
+if(TARGET mujoco AND TARGET mujoco::mujoco)
+  add_executable(mujoco_bench mujoco_bench.cc)
+  target_link_libraries(mujoco_bench PRIVATE xplore::sdk mujoco::mujoco benchmark::benchmark ${CMAKE_DL_LIBS})
+  target_compile_definitions(mujoco_bench PRIVATE XPLORE_MUJOCO_PLUGIN="$<TARGET_FILE:mujoco>")
+  add_dependencies(mujoco_bench mujoco)
+endif()
