@@ -1,0 +1,6 @@
+# The dora-v1 explorer plugin.
+xplore_add_plugin(dora SOURCES
+  plugin.cc
+  dora_explorer.cc
+  action_noise.cc)
+xplore_add_conformance_tests(dora)

@@ -1,0 +1,80 @@
+// The behaviour noise dora-v1 puts on the learner's greedy action: the same options,
+// parameters and schedule as epsilon_greedy-v1 (DORA ran on top of the learner's usual
+// exploration noise in the paper).
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+
+#include "xplore/archive.h"
+#include "xplore/learner.h"
+#include "xplore/metrics.h"
+#include "xplore/params.h"
+#include "xplore/rng.h"
+#include "xplore/space.h"
+
+namespace xplore::dora {
+
+// How a continuous action is perturbed.
+enum class Noise {
+  gaussian,  // greedy + N(0, sigma) * half the action range, clipped to the box
+  uniform,   // with probability epsilon a uniform action in the box, else greedy
+};
+
+struct NoiseConfig {
+  Noise noise = Noise::gaussian;
+  double sigma = 0.1;
+  double epsilon = 1.0;
+  double epsilon_final = 0.01;
+  std::uint64_t decay_start = 0;
+  std::uint64_t decay_steps = 250000;
+  std::uint64_t random_steps = 0;
+};
+
+// Greedy action plus noise: Gaussian or uniform-with-probability-epsilon for Box actions,
+// epsilon-greedy for Discrete ones, epsilon decaying linearly over act() calls.
+class ActionNoise {
+ public:
+  // Adds the noise parameters (noise, sigma, epsilon, epsilon_final, decay_start,
+  // decay_steps, random_steps) to a schema.
+  static void add_to_schema(ParamSchema& schema);
+  // Reads them from validated parameters; throws ParamError when epsilon_final > epsilon.
+  static NoiseConfig config_from(const Params& p);
+
+  ActionNoise() = default;
+  // Noise over `learner`'s greedy actions in `action_space`, drawing from `rng`.
+  ActionNoise(NoiseConfig config, const Space& action_space, Learner* learner, Rng rng);
+
+  // Writes the behaviour action for an observation and advances the schedule.
+  void act(std::span<const float> obs, std::span<float> action);
+
+  // epsilon after `step` behaviour steps.
+  double epsilon_at(std::uint64_t step) const;
+  // Behaviour steps taken so far.
+  std::uint64_t steps() const { return steps_; }
+  // True when the epsilon schedule drives the noise (discrete, or continuous "uniform").
+  bool uses_epsilon() const { return discrete_ || config_.noise == Noise::uniform; }
+  // A name for the mode, stored in checkpoints so a mismatched load fails.
+  std::string mode_name() const;
+
+  // Adds epsilon (or sigma) and random_fraction, then resets the window behind the latter.
+  void report(Metrics& out);
+  // Writes the counters and the stream under "name/".
+  void save(ArchiveWriter& out, std::string_view name) const;
+  // Restores them; throws ArchiveError when the checkpoint was written in another mode.
+  void load(const ArchiveReader& in, std::string_view name);
+
+ private:
+  void random_action(std::span<float> action);
+
+  NoiseConfig config_;
+  Space action_space_;
+  bool discrete_ = false;
+  Learner* learner_ = nullptr;
+  Rng rng_;
+  std::uint64_t steps_ = 0;
+  std::uint64_t window_steps_ = 0, window_random_ = 0;  // since the last report
+};
+
+}  // namespace xplore::dora

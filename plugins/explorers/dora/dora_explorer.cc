@@ -1,0 +1,393 @@
+// dora-v1: E-values learned SARSA-style with zero reward; the bonus counts visits as -ln E.
+#include "dora_explorer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace xplore::dora {
+namespace {
+
+// log(1 + exp(x)) without overflow
+double softplus(double x) { return x > 0 ? x + std::log1p(std::exp(-x)) : std::log1p(std::exp(x)); }
+
+double sigmoid(double z) { return 1.0 / (1.0 + std::exp(-z)); }
+
+void append(std::vector<float>& to, const float* from, std::size_t n) { to.insert(to.end(), from, from + n); }
+
+}  // namespace
+
+// ---- the SARSA memory ----
+
+SarsaMemory::SarsaMemory(std::size_t capacity, std::size_t obs_dim, std::size_t act_dim)
+    : capacity_(capacity), obs_dim_(obs_dim), act_dim_(act_dim) {
+  if (capacity == 0) throw std::invalid_argument("dora-v1: the SARSA memory needs a positive capacity");
+}
+
+void SarsaMemory::add(const float* obs, const float* action, const float* next_obs, const float* next_action,
+                      bool terminal) {
+  const float flag = terminal ? 1.0f : 0.0f;
+  if (size_ < capacity_) {
+    // still filling: storage grows (amortised), it is never reallocated once full
+    append(obs_, obs, obs_dim_);
+    append(action_, action, act_dim_);
+    append(next_obs_, next_obs, obs_dim_);
+    append(next_action_, next_action, act_dim_);
+    terminal_.push_back(flag);
+    ++size_;
+    next_ = size_ % capacity_;
+    return;
+  }
+  std::copy(obs, obs + obs_dim_, obs_.begin() + next_ * obs_dim_);
+  std::copy(action, action + act_dim_, action_.begin() + next_ * act_dim_);
+  std::copy(next_obs, next_obs + obs_dim_, next_obs_.begin() + next_ * obs_dim_);
+  std::copy(next_action, next_action + act_dim_, next_action_.begin() + next_ * act_dim_);
+  terminal_[next_] = flag;
+  next_ = (next_ + 1) % capacity_;
+}
+
+void SarsaMemory::get(std::size_t i, float* obs, float* action, float* next_obs, float* next_action,
+                      float* terminal) const {
+  std::copy_n(obs_.begin() + i * obs_dim_, obs_dim_, obs);
+  std::copy_n(action_.begin() + i * act_dim_, act_dim_, action);
+  std::copy_n(next_obs_.begin() + i * obs_dim_, obs_dim_, next_obs);
+  std::copy_n(next_action_.begin() + i * act_dim_, act_dim_, next_action);
+  *terminal = terminal_[i];
+}
+
+void SarsaMemory::save(ArchiveWriter& out, std::string_view name) const {
+  ArchiveWriter w = out.scope(name);
+  const std::uint64_t shape[5] = {capacity_, obs_dim_, act_dim_, size_, next_};
+  w.put_u64s("shape", shape);
+  w.put_floats("obs", obs_);
+  w.put_floats("action", action_);
+  w.put_floats("next_obs", next_obs_);
+  w.put_floats("next_action", next_action_);
+  w.put_floats("terminal", terminal_);
+}
+
+void SarsaMemory::load(const ArchiveReader& in, std::string_view name) {
+  const ArchiveReader r = in.scope(name);
+  std::uint64_t shape[5];
+  r.get_u64s("shape", shape);
+  if (shape[0] != capacity_ || shape[1] != obs_dim_ || shape[2] != act_dim_)
+    throw ArchiveError("dora-v1: the checkpoint's SARSA memory has capacity " + std::to_string(shape[0]) + ", obs " +
+                       std::to_string(shape[1]) + ", action " + std::to_string(shape[2]) + "; this explorer has " +
+                       std::to_string(capacity_) + ", " + std::to_string(obs_dim_) + ", " + std::to_string(act_dim_));
+  size_ = shape[3];
+  next_ = shape[4];
+  obs_ = r.get_float_vector("obs");
+  action_ = r.get_float_vector("action");
+  next_obs_ = r.get_float_vector("next_obs");
+  next_action_ = r.get_float_vector("next_action");
+  terminal_ = r.get_float_vector("terminal");
+  if (terminal_.size() != size_ || obs_.size() != size_ * obs_dim_ || action_.size() != size_ * act_dim_ ||
+      next_obs_.size() != obs_.size() || next_action_.size() != action_.size())
+    throw ArchiveError("dora-v1: the checkpoint's SARSA memory holds columns of inconsistent lengths");
+}
+
+// ---- the explorer ----
+
+ParamSchema DoraExplorer::schema() {
+  ParamSchema s;
+  s.add_real("beta", 0.05, "bonus scale: the learner trains on r + beta / sqrt(-ln E(s, a) + 0.01)").at_least(0.0);
+  s.add_real("gamma_e", 0.99, "discount of the E-values: E(s, a) <- gamma_e E'(s', a'), 0 at terminal transitions")
+      .range(0.0, 1.0);
+  s.add_int("hidden", 256, "units per hidden layer of the E network").range(1, 4096);
+  s.add_int("layers", 2, "hidden layers of the E network").range(1, 8);
+  s.add_real("lr", 1e-4, "Adam learning rate of the E network").range(1e-8, 1.0);
+  s.add_real("tau", 0.005, "soft-update rate of the target E network that gives E'; 1 bootstraps from E itself")
+      .range(1e-6, 1.0);
+  s.add_real("e_init", 0.99, "E at the start: the output bias is logit(e_init), so every E starts near it")
+      .range(0.5, 0.999999);
+  s.add_bool("normalize_obs", true, "feed E observations normalised by their running mean and std");
+  s.add_real("obs_clip", 5.0, "normalised observations are clipped to [-obs_clip, obs_clip]").range(1e-3, 1e6);
+  s.add_int("memory", 1000000, "capacity of the (s, a, s', a') memory E is trained on").range(1, 1LL << 32);
+  s.add_int("batch_size", 0, "rows of each E step, drawn from the memory; 0 uses the learner's batch size").at_least(0);
+  ActionNoise::add_to_schema(s);
+  return s;
+}
+
+DoraExplorer::Config DoraExplorer::config_from(const Params& p) {
+  Config c;
+  c.noise = ActionNoise::config_from(p);
+  c.beta = p.get_real("beta");
+  c.gamma_e = p.get_real("gamma_e");
+  c.hidden = static_cast<int>(p.get_int("hidden"));
+  c.layers = static_cast<int>(p.get_int("layers"));
+  c.lr = p.get_real("lr");
+  c.tau = p.get_real("tau");
+  c.e_init = p.get_real("e_init");
+  c.normalize_obs = p.get_bool("normalize_obs");
+  c.obs_clip = p.get_real("obs_clip");
+  c.memory = static_cast<std::size_t>(p.get_int("memory"));
+  c.batch_size = static_cast<std::size_t>(p.get_int("batch_size"));
+  return c;
+}
+
+namespace {
+
+std::size_t checked_obs_dim(const ExplorerContext& context) {
+  if (!context.spec.observation.is_box())
+    throw std::invalid_argument("dora-v1: expected a Box observation space, got " +
+                                context.spec.observation.describe());
+  return context.spec.observation.dim();
+}
+
+// floats of an encoded action: one-hot for Discrete, one per dimension for a Box
+std::size_t encoded_action_dim(const Space& action) {
+  return action.is_discrete() ? static_cast<std::size_t>(action.n()) : action.dim();
+}
+
+std::vector<int> layer_sizes(std::size_t input_dim, const DoraExplorer::Config& c) {
+  std::vector<int> sizes{static_cast<int>(input_dim)};
+  for (int l = 0; l < c.layers; ++l) sizes.push_back(c.hidden);
+  sizes.push_back(1);
+  return sizes;
+}
+
+}  // namespace
+
+DoraExplorer::DoraExplorer(Config config, const ExplorerContext& context)
+    : config_(config),
+      obs_dim_(checked_obs_dim(context)),
+      act_dim_(context.spec.action.dim()),
+      input_dim_(obs_dim_ + encoded_action_dim(context.spec.action)),
+      action_space_(context.spec.action),
+      discrete_(context.spec.action.is_discrete()),
+      noise_(config.noise, context.spec.action, context.learner, context.rng.derive("act")),
+      obs_stats_(obs_dim_),
+      memory_(config.memory, obs_dim_, act_dim_),
+      sample_rng_(context.rng.derive("sample")),
+      train_rng_(context.rng.derive("train")),
+      pending_obs_(obs_dim_),
+      pending_action_(act_dim_),
+      pending_next_obs_(obs_dim_) {
+  if (!(config_.e_init > 0.0 && config_.e_init < 1.0))
+    throw ParamError("e_init", "e_init must lie strictly between 0 and 1, got " + std::to_string(config_.e_init));
+  if (!(config_.tau > 0.0 && config_.tau <= 1.0))
+    throw ParamError("tau", "tau must lie in (0, 1], got " + std::to_string(config_.tau));
+  if (config_.hidden <= 0 || config_.layers <= 0)
+    throw std::invalid_argument("dora-v1: hidden and layers must be positive");
+  if (config_.batch_size == 0) config_.batch_size = context.batch_size;
+  if (config_.batch_size == 0) throw std::invalid_argument("dora-v1: batch_size is 0 and the context gives none");
+
+  // E = sigmoid(logit); the output bias starts at logit(e_init), so E starts near e_init
+  e_net_ = nn::Mlp(layer_sizes(input_dim_, config_), nn::Activation::relu);
+  Rng init_rng = context.rng.derive("e_net");
+  e_net_.init(init_rng);
+  const int last = static_cast<int>(e_net_.sizes().size()) - 2;
+  e_net_.bias(last)[0] = static_cast<float>(std::log(config_.e_init / (1.0 - config_.e_init)));
+  e_target_ = nn::Mlp(layer_sizes(input_dim_, config_), nn::Activation::relu);
+  e_target_.copy_from(e_net_);
+  nn::AdamConfig adam;
+  adam.lr = static_cast<float>(config_.lr);
+  adam_ = nn::Adam(e_net_.num_params(), adam);
+
+  // scratch for one E step
+  const std::size_t b = config_.batch_size;
+  obs_rows_.resize(b * obs_dim_);
+  next_obs_rows_.resize(b * obs_dim_);
+  act_rows_.resize(b * act_dim_);
+  next_act_rows_.resize(b * act_dim_);
+  terminal_rows_.resize(b);
+  input_.resize(b * input_dim_);
+  next_input_.resize(b * input_dim_);
+  target_.resize(b);
+  grad_.resize(b);
+  values_.resize(b);
+}
+
+void DoraExplorer::encode(const float* obs, const float* action, std::size_t rows, float* out) const {
+  const auto& low = action_space_.low();
+  const auto& high = action_space_.high();
+  for (std::size_t r = 0; r < rows; ++r) {
+    float* row = out + r * input_dim_;
+    std::copy_n(obs + r * obs_dim_, obs_dim_, row);
+    if (config_.normalize_obs) obs_stats_.normalize({row, obs_dim_}, static_cast<float>(config_.obs_clip));
+    float* a = row + obs_dim_;
+    if (discrete_) {
+      // one-hot of the index
+      const auto n = static_cast<std::int64_t>(action_space_.n());
+      const auto index = std::clamp(static_cast<std::int64_t>(action[r]), std::int64_t{0}, n - 1);
+      std::fill_n(a, n, 0.0f);
+      a[index] = 1.0f;
+    } else {
+      // the action rescaled from its box to [-1, 1]
+      for (std::size_t i = 0; i < act_dim_; ++i) {
+        const float mid = 0.5f * (high[i] + low[i]);
+        const float half = 0.5f * (high[i] - low[i]);
+        a[i] = (action[r * act_dim_ + i] - mid) / half;
+      }
+    }
+  }
+}
+
+void DoraExplorer::act(int actor, std::span<const float> obs, std::span<float> action) {
+  if (actor != 0) throw std::out_of_range("dora-v1 has one actor (0), asked for actor " + std::to_string(actor));
+  noise_.act(obs, action);
+}
+
+void DoraExplorer::observe(int actor, const TransitionView& t) {
+  if (actor != 0) throw std::out_of_range("dora-v1 has one actor (0), told of actor " + std::to_string(actor));
+  if (config_.normalize_obs) obs_stats_.update(t.obs);
+
+  // the waiting transition's next action is this one's action
+  if (pending_)
+    memory_.add(pending_obs_.data(), pending_action_.data(), pending_next_obs_.data(), t.action.data(), false);
+  pending_ = false;
+
+  if (t.terminated) {
+    // a true end: its target is 0, no next action needed
+    std::fill(pending_action_.begin(), pending_action_.end(), 0.0f);  // stands in for a'
+    memory_.add(t.obs.data(), t.action.data(), t.next_obs.data(), pending_action_.data(), true);
+  } else if (!t.truncated) {
+    std::copy(t.obs.begin(), t.obs.end(), pending_obs_.begin());
+    std::copy(t.action.begin(), t.action.end(), pending_action_.begin());
+    std::copy(t.next_obs.begin(), t.next_obs.end(), pending_next_obs_.begin());
+    pending_ = true;
+  }
+  // a truncated transition has no a' in its episode: it is left out
+}
+
+void DoraExplorer::e_values(const float* obs, const float* action, std::size_t rows, float* out) {
+  if (rows == 0) return;
+  if (input_.size() < rows * input_dim_) input_.resize(rows * input_dim_);
+  encode(obs, action, rows, input_.data());
+  const auto logits = e_net_.forward(input_.data(), static_cast<int>(rows));
+  for (std::size_t i = 0; i < rows; ++i) out[i] = static_cast<float>(sigmoid(logits[i]));
+}
+
+double DoraExplorer::bonus_from_logit(double z, double beta) { return beta / std::sqrt(softplus(-z) + 0.01); }
+
+void DoraExplorer::bonus(const float* obs, const float* action, std::size_t rows, float* out) {
+  if (rows == 0) return;
+  if (input_.size() < rows * input_dim_) input_.resize(rows * input_dim_);
+  encode(obs, action, rows, input_.data());
+  const auto logits = e_net_.forward(input_.data(), static_cast<int>(rows));
+  for (std::size_t i = 0; i < rows; ++i) out[i] = static_cast<float>(bonus_from_logit(logits[i], config_.beta));
+}
+
+void DoraExplorer::make_batch(std::span<ReplayBuffer* const> streams, Batch& batch) {
+  if (streams.empty() || streams[0] == nullptr) throw std::invalid_argument("dora-v1: no replay stream");
+  sample_uniform(*streams[0], sample_rng_, batch);
+  const std::size_t rows = batch.size();
+  if (rows == 0) return;
+  if (input_.size() < rows * input_dim_) input_.resize(rows * input_dim_);
+  encode(batch.obs_data(), batch.action_data(), rows, input_.data());
+  const auto logits = e_net_.forward(input_.data(), static_cast<int>(rows));
+
+  // shape: r + beta / sqrt(-ln E(s, a) + 0.01)
+  auto reward = batch.reward();
+  for (std::size_t i = 0; i < rows; ++i) {
+    const double b = bonus_from_logit(logits[i], config_.beta);
+    reward[i] += static_cast<float>(b);
+    bonus_sum_ += b;
+    bonus_max_ = std::max(bonus_max_, b);
+    e_sum_ += sigmoid(logits[i]);
+  }
+  bonus_count_ += rows;
+}
+
+void DoraExplorer::update(std::span<ReplayBuffer* const> streams) {
+  if (memory_.size() == 0) return;  // nothing paired yet
+  const std::size_t rows = config_.batch_size;
+  const int n = static_cast<int>(rows);
+  for (std::size_t r = 0; r < rows; ++r) {
+    const auto i = static_cast<std::size_t>(train_rng_.integer(static_cast<std::int64_t>(memory_.size())));
+    memory_.get(i, obs_rows_.data() + r * obs_dim_, act_rows_.data() + r * act_dim_,
+                next_obs_rows_.data() + r * obs_dim_, next_act_rows_.data() + r * act_dim_, &terminal_rows_[r]);
+  }
+
+  // targets: gamma_e E'(s', a') from the target network, 0 where the episode ended
+  encode(next_obs_rows_.data(), next_act_rows_.data(), rows, next_input_.data());
+  const auto next_logits = e_target_.forward(next_input_.data(), n);
+  for (std::size_t r = 0; r < rows; ++r)
+    target_[r] = terminal_rows_[r] > 0.5f ? 0.0f : static_cast<float>(config_.gamma_e * sigmoid(next_logits[r]));
+
+  // cross-entropy of sigmoid(logit) against the soft target: its minimum is E = target,
+  // and its gradient on the logit, E - target, does not vanish where the sigmoid saturates
+  encode(obs_rows_.data(), act_rows_.data(), rows, input_.data());
+  const auto logits = e_net_.forward(input_.data(), n);
+  double loss = 0.0;
+  for (std::size_t r = 0; r < rows; ++r) {
+    const double z = logits[r], y = target_[r];
+    loss += y * softplus(-z) + (1.0 - y) * softplus(z);
+    grad_[r] = static_cast<float>((sigmoid(z) - y) / static_cast<double>(rows));
+    target_sum_ += y;
+  }
+  e_net_.zero_grad();
+  e_net_.backward(grad_.data());
+  adam_.step(e_net_.params(), e_net_.grads());
+  e_target_.soft_update_from(e_net_, static_cast<float>(config_.tau));
+  loss_sum_ += loss / static_cast<double>(rows);
+  ++loss_count_;
+  train_rows_ += rows;
+}
+
+void DoraExplorer::report(Metrics& out) {
+  const double rows = static_cast<double>(bonus_count_);
+  out.add("bonus_mean", bonus_count_ ? bonus_sum_ / rows : 0.0);
+  out.add("bonus_max", bonus_max_);
+  out.add("e_mean", bonus_count_ ? e_sum_ / rows : 0.0);
+  out.add("e_loss", loss_count_ ? loss_sum_ / static_cast<double>(loss_count_) : 0.0);
+  out.add("e_target_mean", train_rows_ ? target_sum_ / static_cast<double>(train_rows_) : 0.0);
+  out.add("memory_size", static_cast<double>(memory_.size()));
+  noise_.report(out);
+  bonus_sum_ = bonus_max_ = e_sum_ = loss_sum_ = target_sum_ = 0.0;
+  bonus_count_ = loss_count_ = train_rows_ = 0;
+}
+
+void DoraExplorer::save(ArchiveWriter& out) const {
+  out.put_string("action_kind", discrete_ ? "discrete" : "box");
+  noise_.save(out, "noise");
+  e_net_.save(out, "e_net");
+  e_target_.save(out, "e_target");
+  adam_.save(out, "adam");
+  obs_stats_.save(out, "obs_stats");
+  memory_.save(out, "memory");
+  out.put_u64("pending", pending_ ? 1 : 0);
+  out.put_floats("pending_obs", pending_obs_);
+  out.put_floats("pending_action", pending_action_);
+  out.put_floats("pending_next_obs", pending_next_obs_);
+  out.put_rng("sample_rng", sample_rng_);
+  out.put_rng("train_rng", train_rng_);
+  const double sums[5] = {bonus_sum_, bonus_max_, e_sum_, loss_sum_, target_sum_};
+  const std::uint64_t counts[3] = {bonus_count_, loss_count_, train_rows_};
+  out.put_doubles("window_sums", sums);
+  out.put_u64s("window_counts", counts);
+}
+
+void DoraExplorer::load(const ArchiveReader& in) {
+  const std::string kind = in.get_string("action_kind");
+  if (kind != (discrete_ ? "discrete" : "box"))
+    throw ArchiveError("dora-v1: the checkpoint was written for " + kind + " actions, this explorer has " +
+                       (discrete_ ? "discrete" : "box") + " actions");
+  noise_.load(in, "noise");
+  e_net_.load(in, "e_net");
+  e_target_.load(in, "e_target");
+  adam_.load(in, "adam");
+  obs_stats_.load(in, "obs_stats");
+  memory_.load(in, "memory");
+  pending_ = in.get_u64("pending") != 0;
+  in.get_floats("pending_obs", pending_obs_);
+  in.get_floats("pending_action", pending_action_);
+  in.get_floats("pending_next_obs", pending_next_obs_);
+  in.get_rng("sample_rng", sample_rng_);
+  in.get_rng("train_rng", train_rng_);
+  double sums[5];
+  std::uint64_t counts[3];
+  in.get_doubles("window_sums", sums);
+  in.get_u64s("window_counts", counts);
+  bonus_sum_ = sums[0];
+  bonus_max_ = sums[1];
+  e_sum_ = sums[2];
+  loss_sum_ = sums[3];
+  target_sum_ = sums[4];
+  bonus_count_ = counts[0];
+  loss_count_ = counts[1];
+  train_rows_ = counts[2];
+}
+
+}  // namespace xplore::dora

@@ -1,0 +1,6 @@
+# The rnd-v1 explorer plugin (its novelty module, xplore/bonus/rnd.h, is in the SDK).
+xplore_add_plugin(rnd SOURCES
+  plugin.cc
+  rnd_explorer.cc
+  action_noise.cc)
+xplore_add_conformance_tests(rnd)

@@ -1,0 +1,164 @@
+// rnd-v1: random network distillation on top of the learner's noisy greedy actions.
+#include "rnd_explorer.h"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace xplore::rnd {
+
+ParamSchema RndExplorer::schema() {
+  ParamSchema s;
+  s.add_real("beta", 0.5,
+             "intrinsic coefficient: the learner trains on r + beta * bonus (0.5 is the original RND's "
+             "2:1 ratio of extrinsic to intrinsic coefficients)")
+      .at_least(0.0);
+  s.add_real("gamma_intrinsic", 0.99,
+             "discount of the per-episode intrinsic return whose running std divides the bonus")
+      .range(0.0, 1.0);
+  s.add_int("hidden", 256, "units per hidden layer of the target and predictor networks").range(1, 4096);
+  s.add_int("layers", 2, "hidden layers of the target and predictor networks").range(1, 8);
+  s.add_int("output", 512, "width of the embedding the target and predictor output").range(1, 4096);
+  s.add_real("lr", 1e-4, "Adam learning rate of the predictor").range(1e-8, 1.0);
+  s.add_real("obs_clip", 5.0, "normalised observations are clipped to [-obs_clip, obs_clip]").range(1e-3, 1e6);
+  s.add_int("batch_size", 0, "rows of each predictor step, drawn from the actor's stream; 0 uses the learner's batch size")
+      .at_least(0);
+  ActionNoise::add_to_schema(s);
+  return s;
+}
+
+RndExplorer::Config RndExplorer::config_from(const Params& p) {
+  Config c;
+  c.noise = ActionNoise::config_from(p);
+  c.beta = p.get_real("beta");
+  c.gamma_intrinsic = p.get_real("gamma_intrinsic");
+  c.rnd.hidden = static_cast<int>(p.get_int("hidden"));
+  c.rnd.layers = static_cast<int>(p.get_int("layers"));
+  c.rnd.output = static_cast<int>(p.get_int("output"));
+  c.rnd.lr = static_cast<float>(p.get_real("lr"));
+  c.rnd.obs_clip = static_cast<float>(p.get_real("obs_clip"));
+  c.batch_size = static_cast<std::size_t>(p.get_int("batch_size"));
+  return c;
+}
+
+namespace {
+// The observation space must be a box: RND's networks read floats.
+std::size_t checked_obs_dim(const ExplorerContext& context) {
+  if (!context.spec.observation.is_box())
+    throw std::invalid_argument("rnd-v1: expected a Box observation space, got " +
+                                context.spec.observation.describe());
+  return context.spec.observation.dim();
+}
+}  // namespace
+
+RndExplorer::RndExplorer(Config config, const ExplorerContext& context)
+    : config_(config),
+      obs_dim_(checked_obs_dim(context)),
+      act_dim_(context.spec.action.dim()),
+      noise_(config.noise, context.spec.action, context.learner, context.rng.derive("act")),
+      rnd_(obs_dim_, config.rnd, context.rng.derive("rnd")),
+      return_scale_(1, config.gamma_intrinsic),
+      sample_rng_(context.rng.derive("sample")),
+      train_rng_(context.rng.derive("train")) {
+  if (config_.batch_size == 0) config_.batch_size = context.batch_size;
+  if (config_.batch_size == 0) throw std::invalid_argument("rnd-v1: batch_size is 0 and the context gives none");
+  train_batch_.resize(config_.batch_size, obs_dim_, act_dim_);
+}
+
+void RndExplorer::act(int actor, std::span<const float> obs, std::span<float> action) {
+  if (actor != 0) throw std::out_of_range("rnd-v1 has one actor (0), asked for actor " + std::to_string(actor));
+  noise_.act(obs, action);
+}
+
+void RndExplorer::observe(int actor, const TransitionView& t) {
+  if (actor != 0) throw std::out_of_range("rnd-v1 has one actor (0), told of actor " + std::to_string(actor));
+  // the normaliser first, then this step's raw error into the discounted intrinsic return;
+  // until the predictor's first step (warm-up) only the normaliser learns (see README)
+  rnd_.observe(t.next_obs);
+  if (rnd_.train_steps() == 0) return;
+  float error = 0.0f;
+  rnd_.error(t.next_obs.data(), 1, &error);
+  return_scale_.add(0, error, t.terminated || t.truncated);
+}
+
+void RndExplorer::bonus(const float* next_obs, std::size_t rows, float* out) {
+  rnd_.error(next_obs, rows, out);
+  const bool known = return_scale_.count() >= 2;
+  const auto scale = static_cast<float>(return_scale_.scale());
+  for (std::size_t i = 0; i < rows; ++i) out[i] = known ? out[i] / scale : 0.0f;
+}
+
+void RndExplorer::make_batch(std::span<ReplayBuffer* const> streams, Batch& batch) {
+  if (streams.empty() || streams[0] == nullptr) throw std::invalid_argument("rnd-v1: no replay stream");
+  sample_uniform(*streams[0], sample_rng_, batch);
+  const std::size_t rows = batch.size();
+  if (bonus_.size() < rows) bonus_.resize(rows);
+  rnd_.error(batch.next_obs_data(), rows, bonus_.data());
+
+  // shape: r + beta * error / scale; no bonus while the scale is still unknown (before
+  // the predictor's first step there are no intrinsic returns to measure it by)
+  const bool known = return_scale_.count() >= 2;
+  const auto scale = static_cast<float>(return_scale_.scale());
+  const auto beta = static_cast<float>(config_.beta);
+  auto reward = batch.reward();
+  for (std::size_t i = 0; i < rows; ++i) {
+    error_sum_ += bonus_[i];
+    bonus_[i] = known ? bonus_[i] / scale : 0.0f;
+    reward[i] += beta * bonus_[i];
+    bonus_sum_ += bonus_[i];
+    bonus_max_ = std::max(bonus_max_, static_cast<double>(bonus_[i]));
+  }
+  bonus_count_ += rows;
+}
+
+void RndExplorer::update(std::span<ReplayBuffer* const> streams) {
+  if (streams.empty() || streams[0] == nullptr) throw std::invalid_argument("rnd-v1: no replay stream");
+  sample_uniform(*streams[0], train_rng_, train_batch_);
+  loss_sum_ += rnd_.train(train_batch_.next_obs_data(), train_batch_.size());
+  ++loss_count_;
+}
+
+void RndExplorer::report(Metrics& out) {
+  const double rows = static_cast<double>(bonus_count_);
+  out.add("bonus_mean", bonus_count_ ? bonus_sum_ / rows : 0.0);
+  out.add("bonus_max", bonus_max_);
+  out.add("error_mean", bonus_count_ ? error_sum_ / rows : 0.0);
+  out.add("predictor_loss", loss_count_ ? loss_sum_ / static_cast<double>(loss_count_) : 0.0);
+  out.add("intrinsic_return_std", return_scale_.stddev());
+  noise_.report(out);
+  bonus_sum_ = bonus_max_ = error_sum_ = loss_sum_ = 0.0;
+  bonus_count_ = loss_count_ = 0;
+}
+
+void RndExplorer::save(ArchiveWriter& out) const {
+  noise_.save(out, "noise");
+  ArchiveWriter rnd_out = out.scope("rnd");
+  rnd_.save(rnd_out);
+  return_scale_.save(out, "return_scale");
+  out.put_rng("sample_rng", sample_rng_);
+  out.put_rng("train_rng", train_rng_);
+  const double sums[4] = {bonus_sum_, bonus_max_, error_sum_, loss_sum_};
+  const std::uint64_t counts[2] = {bonus_count_, loss_count_};
+  out.put_doubles("window_sums", sums);
+  out.put_u64s("window_counts", counts);
+}
+
+void RndExplorer::load(const ArchiveReader& in) {
+  noise_.load(in, "noise");
+  rnd_.load(in.scope("rnd"));
+  return_scale_.load(in, "return_scale");
+  in.get_rng("sample_rng", sample_rng_);
+  in.get_rng("train_rng", train_rng_);
+  double sums[4];
+  std::uint64_t counts[2];
+  in.get_doubles("window_sums", sums);
+  in.get_u64s("window_counts", counts);
+  bonus_sum_ = sums[0];
+  bonus_max_ = sums[1];
+  error_sum_ = sums[2];
+  loss_sum_ = sums[3];
+  bonus_count_ = counts[0];
+  loss_count_ = counts[1];
+}
+
+}  // namespace xplore::rnd
