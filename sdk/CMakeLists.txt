@@ -1,5 +1,6 @@
 # libxplore_sdk (interfaces, spaces, layers, replay, archives) and the conformance suites.
 add_library(xplore_sdk SHARED
+  src/action_noise.cc
   src/archive.cc
   src/batch.cc
   src/explorer.cc

@@ -2,5 +2,5 @@
 xplore_add_plugin(dora SOURCES
   plugin.cc
   dora_explorer.cc
-  action_noise.cc)
+)
 xplore_add_conformance_tests(dora)

@@ -2,5 +2,5 @@
 xplore_add_plugin(rnd SOURCES
   plugin.cc
   rnd_explorer.cc
-  action_noise.cc)
+)
 xplore_add_conformance_tests(rnd)

@@ -6,7 +6,7 @@
 #include <span>
 #include <vector>
 
-#include "action_noise.h"
+#include "xplore/action_noise.h"
 #include "xplore/bonus/rnd.h"
 #include "xplore/explorer.h"
 #include "xplore/params.h"

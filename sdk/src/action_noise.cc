@@ -1,11 +1,11 @@
-// Behaviour noise for dora-v1: Gaussian or uniform for Box actions, linearly decaying
-// epsilon-greedy for Discrete ones (epsilon_greedy-v1's options and defaults).
-#include "action_noise.h"
+// Behaviour noise over a learner's greedy action: Gaussian or uniform for Box actions,
+// linearly decaying epsilon-greedy for Discrete ones.
+#include "xplore/action_noise.h"
 
 #include <algorithm>
 #include <stdexcept>
 
-namespace xplore::dora {
+namespace xplore {
 
 void ActionNoise::add_to_schema(ParamSchema& s) {
   s.add_string("noise", "gaussian",
@@ -147,4 +147,4 @@ void ActionNoise::load(const ArchiveReader& in, std::string_view name) {
   r.get_rng("rng", rng_);
 }
 
-}  // namespace xplore::dora
+}  // namespace xplore

@@ -1,6 +1,6 @@
-// The behaviour noise dora-v1 puts on the learner's greedy action: the same options,
-// parameters and schedule as epsilon_greedy-v1 (DORA ran on top of the learner's usual
-// exploration noise in the paper).
+// Behaviour noise on a learner's greedy action, shared by explorers: Gaussian or
+// uniform-with-probability-epsilon for Box actions, epsilon-greedy for Discrete ones,
+// with a linear epsilon schedule (the parameters of epsilon_greedy-v1).
 #pragma once
 
 #include <cstdint>
@@ -14,7 +14,7 @@
 #include "xplore/rng.h"
 #include "xplore/space.h"
 
-namespace xplore::dora {
+namespace xplore {
 
 // How a continuous action is perturbed.
 enum class Noise {
@@ -77,4 +77,4 @@ class ActionNoise {
   std::uint64_t window_steps_ = 0, window_random_ = 0;  // since the last report
 };
 
-}  // namespace xplore::dora
+}  // namespace xplore
