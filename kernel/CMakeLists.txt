@@ -7,6 +7,7 @@ add_library(xplore_kernel STATIC
   src/manifest.cc
   src/run_store.cc
   src/suggest.cc
+  src/tensorboard.cc
   src/trainer.cc
 )
 target_include_directories(xplore_kernel PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -33,6 +33,7 @@ foreach(src ${unit_sources})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endforeach()
 
+add_subdirectory(kernel)
 add_subdirectory(loader)
 add_subdirectory(cli)
 add_subdirectory(learning)

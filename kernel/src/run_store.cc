@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <map>
@@ -57,6 +58,10 @@ RunStore::RunStore(fs::path dir, Mode mode, std::int64_t resume_step) : dir_(std
     log_ = std::fopen((dir_ / "log.txt").c_str(), "w");
   }
   if (!metrics_ || !log_) throw std::runtime_error("cannot write into run folder " + dir_.string());
+  if (mode == Mode::replace)
+    for (const auto& e : fs::directory_iterator(dir_))
+      if (e.path().filename().string().rfind("events.out.tfevents.", 0) == 0) fs::remove(e.path());
+  events_ = std::make_unique<EventWriter>(dir_, mode == Mode::resume ? resume_step : -1);
 }
 
 RunStore::~RunStore() {
@@ -106,6 +111,12 @@ void RunStore::append_metrics(const std::vector<std::pair<std::string, double>>&
   }
   std::fputc('\n', metrics_);
   std::fflush(metrics_);
+
+  const auto step = static_cast<std::int64_t>(values["step"]);
+  const double wall = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  for (const auto& [name, value] : row)
+    if (name != "step" && !std::isnan(value)) events_->add_scalar(name, step, static_cast<float>(value), wall);
+  events_->flush();
 }
 
 void RunStore::log(const std::string& line) {

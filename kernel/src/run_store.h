@@ -6,7 +6,10 @@
 #include <filesystem>
 #include <string>
 #include <utility>
+#include <memory>
 #include <vector>
+
+#include "tensorboard.h"
 
 namespace xplore::kernel {
 
@@ -29,7 +32,8 @@ class RunStore {
   void write_file(const std::string& name, const std::string& content) const;
 
   // One metrics row; the first row fixes the columns. Later rows write the same columns
-  // in the same order (a missing value is left empty). Flushed at once.
+  // in the same order (a missing value is left empty). Flushed at once. Every value but
+  // "step" also goes to the TensorBoard event file, at the row's step.
   void append_metrics(const std::vector<std::pair<std::string, double>>& row);
 
   // A line for the run's log (log.txt), flushed at once.
@@ -40,6 +44,7 @@ class RunStore {
   std::FILE* metrics_ = nullptr;
   std::FILE* log_ = nullptr;
   std::vector<std::string> columns_;
+  std::unique_ptr<EventWriter> events_;
 };
 
 }  // namespace xplore::kernel
