@@ -5,6 +5,8 @@ add_library(xplore_kernel STATIC
   src/experiment.cc
   src/loader.cc
   src/manifest.cc
+  src/plot.cc
+  src/run_reader.cc
   src/run_store.cc
   src/suggest.cc
   src/tensorboard.cc

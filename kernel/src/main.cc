@@ -2,12 +2,16 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
+#include <sstream>
 #include <cstring>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "check.h"
+#include "plot.h"
+#include "run_reader.h"
 #include "experiment.h"
 #include "loader.h"
 #include "manifest.h"
@@ -31,6 +35,11 @@ commands:
                           train the experiment a manifest describes; the run folder is
                           <run.output>/<run.name>/seed<run.seed>
   resume RUN_DIR          continue a run from its newest checkpoint (trainer.checkpoint_every)
+  plot RUN_DIRS... -o FIG.png|FIG.svg [--x step] [--y eval_return] [--smooth 1]
+                          mean and +/- 1 std over seeds (Gaussian-smoothed, sigma in
+                          points), a panel per task, a colour per method; FIG.csv beside
+  table RUN_DIRS... [--y eval_return] [--milestones 50,100,200,300]
+                          episodes until the mean over seeds reaches each milestone
   plugins                 list every plugin and component with its parameters
   check ID_OR_PLUGIN_FILE [GTEST_FLAGS]
                           run the conformance suites on one component or on every
@@ -45,6 +54,7 @@ options for every command:
 struct CommandLine {
   std::string command;
   std::vector<std::string> positional, overrides, plugin_paths, passthrough;
+  std::map<std::string, std::string> options;  // -o, --x, --y, --smooth, --milestones
   bool force = false;
 };
 
@@ -60,6 +70,7 @@ CommandLine parse(int argc, char** argv) {
     else if (a.rfind("--set=", 0) == 0) cl.overrides.push_back(a.substr(6));
     else if (a == "--plugin-path") cl.plugin_paths.push_back(value("--plugin-path"));
     else if (a == "--force") cl.force = true;
+    else if (a == "-o" || a == "--x" || a == "--y" || a == "--smooth" || a == "--milestones") cl.options[a] = value(a.c_str());
     else if (a == "-h" || a == "--help") cl.command = "help";
     else if (a.rfind("--gtest", 0) == 0) cl.passthrough.push_back(a);
     else if (a.rfind("--", 0) == 0) throw std::invalid_argument("unknown option " + a);
@@ -225,6 +236,74 @@ int cmd_plugins(const CommandLine& cl) {
   return 0;
 }
 
+std::string option(const CommandLine& cl, const std::string& name, const std::string& fallback) {
+  auto it = cl.options.find(name);
+  return it == cl.options.end() ? fallback : it->second;
+}
+
+std::vector<RunRecord> read_runs(const CommandLine& cl) {
+  std::vector<RunRecord> runs;
+  for (const auto& dir : find_runs(cl.positional)) runs.push_back(read_run(dir));
+  return runs;
+}
+
+// Mean and +/- 1 std over seeds, one panel per task, one colour per method.
+int cmd_plot(const CommandLine& cl) {
+  if (cl.positional.empty() || !cl.options.count("-o")) {
+    std::fprintf(stderr, "usage: xplore plot RUN_DIRS... -o FIG.png|FIG.svg [--x step] [--y eval_return] [--smooth 1]\n");
+    return kExitUsage;
+  }
+  try {
+    const fs::path out = cl.options.at("-o");
+    if (out.extension() != ".png" && out.extension() != ".svg")
+      throw std::invalid_argument("-o " + out.string() + ": the figure must be a .png or an .svg");
+    const auto runs = read_runs(cl);
+    const std::string x = option(cl, "--x", "step"), y = option(cl, "--y", "eval_return");
+    const auto curves = aggregate(runs, x, y, std::stod(option(cl, "--smooth", "1")));
+    fs::path csv = out;
+    csv.replace_extension(".csv");
+    if (!out.parent_path().empty()) fs::create_directories(out.parent_path());
+    write_curves_csv(curves, csv);
+    draw_with_gnuplot(curves, fs::absolute(out), x, y);
+    std::printf("%zu runs, %zu curves -> %s (data: %s)\n", runs.size(), curves.size(), out.c_str(), csv.c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitFailure;
+  }
+  return 0;
+}
+
+// Episodes until the mean over seeds reaches each milestone (the paper's Table 1).
+int cmd_table(const CommandLine& cl) {
+  if (cl.positional.empty()) {
+    std::fprintf(stderr, "usage: xplore table RUN_DIRS... [--y eval_return] [--milestones 50,100,200,300]\n");
+    return kExitUsage;
+  }
+  try {
+    std::vector<double> milestones;
+    std::stringstream ms(option(cl, "--milestones", "50,100,200,300"));
+    for (std::string m; std::getline(ms, m, ',');) milestones.push_back(std::stod(m));
+    const std::string y = option(cl, "--y", "eval_return");
+    const auto table = milestone_table(read_runs(cl), y, milestones);
+    std::printf("episodes until the mean %s over seeds reaches each milestone\n\n%-28s %-22s %5s", y.c_str(), "task",
+                "method", "seeds");
+    for (double m : milestones) std::printf(" %9g", m);
+    std::printf("\n");
+    for (const auto& row : table) {
+      std::printf("%-28s %-22s %5d", row.task.c_str(), row.method.c_str(), row.seeds);
+      for (double e : row.episodes) {
+        if (e < 0) std::printf(" %9s", "never");
+        else std::printf(" %9.0f", e);
+      }
+      std::printf("\n");
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitFailure;
+  }
+  return 0;
+}
+
 int cmd_check(const CommandLine& cl) {
   if (cl.positional.size() != 1) {
     std::fprintf(stderr, "usage: xplore check ID_OR_PLUGIN_FILE [GTEST_FLAGS]\n");
@@ -247,6 +326,8 @@ int main(int argc, char** argv) {
   if (cl.command == "run") return cmd_run(cl);
   if (cl.command == "resume") return cmd_resume(cl);
   if (cl.command == "plugins") return cmd_plugins(cl);
+  if (cl.command == "plot") return cmd_plot(cl);
+  if (cl.command == "table") return cmd_table(cl);
   if (cl.command == "check") return cmd_check(cl);
   if (cl.command == "version") {
     std::printf("xplore %s (SDK %s, ABI %u, %s)\n", kSdkVersion, kSdkVersion, kAbiVersion, kToolchainTag);

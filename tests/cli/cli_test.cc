@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <cmath>
 #include <string>
 
 namespace fs = std::filesystem;
@@ -165,6 +166,57 @@ TEST_F(CliRun, bad_override_names_the_override) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("--set learner.gama=0.9: unknown key 'gama'"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("did you mean 'gamma'?"), std::string::npos) << r.output;
+}
+
+TEST_F(CliRun, plot_and_table_aggregate_real_runs_over_seeds) {
+  // two methods x two seeds of a short real run
+  for (const char* method : {"epsilon_greedy-v1", "rnd-v1"})
+    for (int seed : {1, 2})
+      ASSERT_EQ(run("run " + data("tiny.toml") + output_flag() + " --set run.name=" + method + " --set explorer.id=" +
+                    method + " --set run.seed=" + std::to_string(seed) + " --set trainer.total_steps=600 --set trainer.eval_every=200")
+                    .exit_code,
+                0);
+  const auto r = run("plot " + out.string() + " -o " + (out / "fig.png").string() + " --smooth 0");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("4 runs, 2 curves"), std::string::npos) << r.output;
+  const auto png = read(out / "fig.png");
+  ASSERT_GT(png.size(), 1000u);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+
+  // the aggregated CSV holds the mean over both seeds of each eval row
+  auto eval_at = [&](const std::string& method, int seed, int step) {
+    std::istringstream csv(read(out / method / ("seed" + std::to_string(seed)) / "metrics.csv"));
+    std::string line;
+    std::getline(csv, line);
+    while (std::getline(csv, line))
+      if (std::stoi(line) == step) {
+        std::istringstream cells(line);
+        std::string cell;
+        for (int i = 0; i <= 6; ++i) std::getline(cells, cell, ',');  // eval_return is column 6
+        return std::stod(cell);
+      }
+    return std::nan("");
+  };
+  const double expected = 0.5 * (eval_at("rnd-v1", 1, 400) + eval_at("rnd-v1", 2, 400));
+  std::istringstream agg(read(out / "fig.csv"));
+  std::string line;
+  bool found = false;
+  while (std::getline(agg, line))
+    if (line.rfind("classic/Pendulum-v1,rnd-v1,400,", 0) == 0) {
+      const double mean = std::stod(line.substr(std::string("classic/Pendulum-v1,rnd-v1,400,").size()));
+      EXPECT_NEAR(mean, expected, 1e-4 * std::abs(expected)) << line;
+      EXPECT_EQ(line.substr(line.rfind(',') + 1), "2") << "two seeds at this point";
+      found = true;
+    }
+  EXPECT_TRUE(found) << read(out / "fig.csv");
+
+  EXPECT_EQ(run("plot " + out.string() + " -o " + (out / "fig.svg").string()).exit_code, 0);
+  EXPECT_NE(read(out / "fig.svg").find("<svg"), std::string::npos);
+
+  const auto table = run("table " + out.string() + " --milestones -1e9,1e9");
+  ASSERT_EQ(table.exit_code, 0) << table.output;
+  EXPECT_NE(table.output.find("epsilon_greedy-v1"), std::string::npos) << table.output;
+  EXPECT_NE(table.output.find("never"), std::string::npos) << "1e9 is never reached\n" << table.output;
 }
 
 TEST(Cli, plugins_lists_components_with_parameters_and_failures) {

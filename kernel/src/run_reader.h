@@ -1,0 +1,32 @@
+// Reading finished runs back: which task and method a run folder holds, and its metrics.
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace xplore::kernel {
+
+struct RunRecord {
+  std::filesystem::path dir;
+  std::string task;    // the env id
+  std::string method;  // the explorer id (with the run name when runs differ by more)
+  std::string name;    // run.name
+  std::int64_t seed = 0;
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;  // NaN where a cell is empty
+
+  // The column's values, NaN where missing; throws naming the run when there is no such column.
+  std::vector<double> column(const std::string& name) const;
+};
+
+// Reads manifest.resolved.toml and metrics.csv of a run folder; throws std::runtime_error
+// naming the folder and what is missing.
+RunRecord read_run(const std::filesystem::path& dir);
+
+// Run folders given on the command line: each argument is a run folder, or a folder that
+// holds run folders somewhere below it.
+std::vector<std::filesystem::path> find_runs(const std::vector<std::string>& args);
+
+}  // namespace xplore::kernel
