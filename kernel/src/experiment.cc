@@ -140,6 +140,19 @@ std::unique_ptr<Experiment> build_experiment(Manifest manifest, const PluginLoad
                         std::to_string(static_cast<long long>(bytes / (1 << 20))) + " MiB does not fit in the " +
                         std::to_string(static_cast<long long>(available / (1 << 20))) +
                         " MiB this machine has available; lower trainer.replay_capacity");
+  // checkpoints: the newest two and one being written, each up to a full replay
+  if (t.checkpoint_every > 0) {
+    std::filesystem::path probe = r.output;
+    while (!probe.empty() && !std::filesystem::exists(probe)) probe = probe.parent_path();
+    std::error_code ec;
+    const auto space = std::filesystem::space(probe.empty() ? "." : probe, ec);
+    const double needed = 3.0 * bytes;
+    if (!ec && static_cast<double>(space.available) < needed)
+      throw ManifestError(x->trainer_params.source("checkpoint_every").describe() + ": checkpoints need up to " +
+                          std::to_string(static_cast<long long>(needed / (1 << 20))) + " MiB at " + r.output.string() +
+                          ", which has " + std::to_string(static_cast<long long>(space.available >> 20)) +
+                          " MiB free; free space, lower trainer.replay_capacity, or set checkpoint_every = 0");
+  }
   for (int i = 0; i < actors; ++i) {
     x->actor_envs.push_back(make_env(x->env_ref, x->env_params, EnvContext{"actor" + std::to_string(i)}));
     x->streams.push_back(std::make_unique<ReplayBuffer>(t.replay_capacity, obs_dim, act_dim));

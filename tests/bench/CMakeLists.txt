@@ -12,3 +12,7 @@ if(TARGET mujoco AND TARGET mujoco::mujoco)
   target_compile_definitions(mujoco_bench PRIVATE XPLORE_MUJOCO_PLUGIN="$<TARGET_FILE:mujoco>")
   add_dependencies(mujoco_bench mujoco)
 endif()
+
+# checkpoint size and write time for a full 1M-transition stream
+add_executable(checkpoint_bench checkpoint_bench.cc)
+target_link_libraries(checkpoint_bench PRIVATE xplore_kernel benchmark::benchmark)
