@@ -13,20 +13,28 @@ reference=$(find "$work/reference" -name metrics.csv)
 
 "$xplore" run "$manifest" --set run.output="$work/killed" "${common[@]}" >"$work/killed.log" &
 pid=$!
+# a random moment: after a random number of metrics rows (the first checkpoint comes
+# with row 1), plus a random fraction of a row's time
+rows_total=$(($(wc -l <"$reference") - 1))
+target=$((2 + RANDOM % (rows_total - 4)))
+jitter=$(awk -v r="$RANDOM" 'BEGIN { printf "%.3f", (r % 100) / 1000.0 }')
 run_dir=""
-for _ in $(seq 1 600); do
-  run_dir=$(dirname "$(find "$work/killed" -name metrics.csv 2>/dev/null | head -n 1)" 2>/dev/null || true)
-  [[ -n $run_dir && -n $(ls "$run_dir/checkpoints" 2>/dev/null) ]] && break
-  sleep 0.05
+for _ in $(seq 1 1200); do
+  metrics=$(find "$work/killed" -name metrics.csv 2>/dev/null | head -n 1)
+  if [[ -n $metrics ]]; then
+    run_dir=$(dirname "$metrics")
+    (($(wc -l <"$metrics") - 1 >= target)) && break
+  fi
+  sleep 0.01
 done
-delay=$(awk -v r="$RANDOM" 'BEGIN { printf "%.2f", (r % 100) / 100.0 * 0.8 }')
-sleep "$delay"
+sleep "$jitter"
 if ! kill -9 "$pid" 2>/dev/null; then
   echo "the run finished before it could be killed; lengthen the budget"; exit 1
 fi
 wait "$pid" 2>/dev/null || true
+delay="row $target + ${jitter}"
 killed_rows=$(($(wc -l <"$run_dir/metrics.csv") - 1))
-echo "killed after ${delay}s past the first checkpoint, with $killed_rows metrics rows written"
+echo "killed at ${delay}s, with $killed_rows of $rows_total metrics rows written"
 
 "$xplore" resume "$run_dir" >"$work/resume.log"
 grep -m1 '^resume' "$work/resume.log"

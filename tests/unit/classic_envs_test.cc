@@ -2,11 +2,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <set>
 #include <string>
 #include <vector>
 
+#include "envs/classic/cartpole.h"
 #include "envs/classic/deep_sea.h"
 #include "envs/classic/mountain_car_continuous.h"
 #include "envs/classic/pendulum.h"
@@ -262,6 +264,204 @@ TEST(MountainCar, StartStateInsideGymRanges) {
   EXPECT_EQ(env.spec().observation.high(), (std::vector<float>{0.6f, 0.07f}));
 }
 
+// ---- CartPole ----
+
+// Gym's CartPole-v1 step, written out again for the tests: returns (x, x_dot, theta, theta_dot).
+std::vector<double> gym_cartpole_step(std::vector<double> s, int action) {
+  const double force = action == 1 ? 10.0 : -10.0;
+  const double c = std::cos(s[2]), sn = std::sin(s[2]);
+  const double temp = (force + 0.05 * s[3] * s[3] * sn) / 1.1;
+  const double theta_acc = (9.8 * sn - c * temp) / (0.5 * (4.0 / 3.0 - 0.1 * c * c / 1.1));
+  const double x_acc = temp - 0.05 * theta_acc * c / 1.1;
+  return {s[0] + 0.02 * s[1], s[1] + 0.02 * x_acc, s[2] + 0.02 * s[3], s[3] + 0.02 * theta_acc};
+}
+
+// a linear state-feedback controller that keeps the pole up for the whole episode
+float balancing_action(const std::vector<float>& obs) {
+  return 0.1f * obs[0] + 0.5f * obs[1] + 10.0f * obs[2] + 2.0f * obs[3] > 0.0f ? 1.0f : 0.0f;
+}
+
+TEST(CartPole, OneStepMatchesGymFormula) {
+  CartPole env({});
+  std::vector<float> obs(4);
+  env.reset(0, obs);
+  for (int action : {0, 1}) {
+    env.reset(0, obs);
+    env.set_state(0.1, -0.3, 0.05, 0.4);
+    const StepResult r = step_with(env, static_cast<float>(action), obs);
+    const auto expected = gym_cartpole_step({0.1, -0.3, 0.05, 0.4}, action);
+    EXPECT_NEAR(env.x(), expected[0], 1e-14) << "action " << action;
+    EXPECT_NEAR(env.x_dot(), expected[1], 1e-14) << "action " << action;
+    EXPECT_NEAR(env.theta(), expected[2], 1e-14) << "action " << action;
+    EXPECT_NEAR(env.theta_dot(), expected[3], 1e-14) << "action " << action;
+    for (int i = 0; i < 4; ++i) EXPECT_FLOAT_EQ(obs[i], static_cast<float>(expected[i]));
+    EXPECT_EQ(r.reward, 1.0f);
+    EXPECT_FALSE(r.terminated);
+    EXPECT_FALSE(r.truncated);
+    EXPECT_TRUE(std::isnan(r.is_success));
+  }
+}
+
+TEST(CartPole, EulerMovesPositionsWithTheOldVelocities) {
+  CartPole env({});
+  std::vector<float> obs(4);
+  env.reset(0, obs);
+  env.set_state(0.0, 1.0, 0.0, -0.5);
+  step_with(env, 1.0f, obs);
+  EXPECT_DOUBLE_EQ(env.x(), 0.02);
+  EXPECT_DOUBLE_EQ(env.theta(), -0.01);
+}
+
+TEST(CartPole, PushesAreMirrorImages) {
+  CartPole a({}), b({});
+  std::vector<float> oa(4), ob(4);
+  a.reset(0, oa);
+  b.reset(0, ob);
+  a.set_state(0.2, 0.1, -0.03, 0.2);
+  b.set_state(-0.2, -0.1, 0.03, -0.2);
+  step_with(a, 1.0f, oa);
+  step_with(b, 0.0f, ob);
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(oa[i], -ob[i], 1e-7) << "component " << i;
+}
+
+TEST(CartPole, TerminatesPastTwelveDegrees) {
+  const double limit = 12.0 * 2.0 * std::numbers::pi / 360.0;
+  EXPECT_DOUBLE_EQ(CartPole::kThetaThreshold, limit);
+  for (double sign : {1.0, -1.0}) {
+    CartPole env({});
+    std::vector<float> obs(4);
+    env.reset(0, obs);
+    // theta moves by 0.02 * theta_dot = 0.002 rad, from just inside to just outside
+    env.set_state(0.0, 0.0, sign * (limit - 0.001), sign * 0.1);
+    const StepResult r = step_with(env, 0.0f, obs);
+    EXPECT_TRUE(r.terminated) << "sign " << sign;
+    EXPECT_FALSE(r.truncated);
+    EXPECT_EQ(r.reward, 1.0f);  // the ending step still pays, as in Gym
+    EXPECT_THROW(step_with(env, 0.0f, obs), EnvUsageError);
+  }
+  CartPole inside({});
+  std::vector<float> obs(4);
+  inside.reset(0, obs);
+  inside.set_state(0.0, 0.0, limit - 0.003, 0.1);
+  EXPECT_FALSE(step_with(inside, 0.0f, obs).terminated);
+}
+
+TEST(CartPole, TerminatesOffTheTrack) {
+  for (double sign : {1.0, -1.0}) {
+    CartPole env({});
+    std::vector<float> obs(4);
+    env.reset(0, obs);
+    env.set_state(sign * 2.39, sign * 1.0, 0.0, 0.0);  // x moves by 0.02 to +-2.41
+    const StepResult r = step_with(env, 1.0f, obs);
+    EXPECT_TRUE(r.terminated) << "sign " << sign;
+    EXPECT_NEAR(obs[0], sign * 2.41, 1e-6);
+    EXPECT_TRUE(env.spec().observation.contains(obs));
+  }
+}
+
+TEST(CartPole, BalancingControllerIsTruncatedAt500) {
+  CartPole env({});
+  EXPECT_EQ(env.spec().max_episode_steps, 500);
+  std::vector<float> obs(4);
+  env.reset(3, obs);
+  double total = 0.0;
+  for (int t = 1; t < 500; ++t) {
+    const StepResult r = step_with(env, balancing_action(obs), obs);
+    ASSERT_FALSE(r.terminated || r.truncated) << "step " << t;
+    total += r.reward;
+  }
+  const StepResult last = step_with(env, balancing_action(obs), obs);
+  EXPECT_TRUE(last.truncated);
+  EXPECT_FALSE(last.terminated);
+  EXPECT_EQ(total + last.reward, 500.0);  // CartPole-v1's best return
+  EXPECT_THROW(step_with(env, 0.0f, obs), EnvUsageError);
+}
+
+TEST(CartPole, RandomPolicyFallsQuickly) {
+  CartPole env({});
+  std::vector<float> obs(4);
+  Rng rng(5);
+  double steps = 0;
+  const int episodes = 200;
+  env.reset(1, obs);
+  for (int e = 0; e < episodes; ++e) {
+    if (e) env.reset(std::nullopt, obs);
+    StepResult r;
+    do {
+      r = step_with(env, static_cast<float>(rng.integer(2)), obs);
+      ++steps;
+    } while (!r.terminated && !r.truncated);
+    EXPECT_TRUE(r.terminated);
+  }
+  // a random policy lasts about 22 steps on average
+  EXPECT_GT(steps / episodes, 15.0);
+  EXPECT_LT(steps / episodes, 30.0);
+}
+
+TEST(CartPole, StartStateInsideGymRanges) {
+  CartPole env({});
+  std::vector<float> obs(4);
+  for (std::uint64_t seed = 0; seed < 200; ++seed) {
+    env.reset(seed, obs);
+    for (double v : {env.x(), env.x_dot(), env.theta(), env.theta_dot()}) {
+      EXPECT_GE(v, -0.05);
+      EXPECT_LT(v, 0.05);
+    }
+    EXPECT_TRUE(env.spec().observation.contains(obs));
+  }
+  const float big = std::numeric_limits<float>::max();
+  const auto theta_bound = static_cast<float>(2.0 * CartPole::kThetaThreshold);
+  EXPECT_EQ(env.spec().observation.low(), (std::vector<float>{-4.8f, -big, -theta_bound, -big}));
+  EXPECT_EQ(env.spec().observation.high(), (std::vector<float>{4.8f, big, theta_bound, big}));
+  EXPECT_TRUE(env.spec().action.is_discrete());
+  EXPECT_EQ(env.spec().action.n(), 2);
+}
+
+TEST(CartPole, SeedsAreReproducibleAndNoSeedContinues) {
+  CartPole env({});
+  std::vector<float> first(4), again(4), other(4), next(4);
+  env.reset(42, first);
+  env.reset(42, again);
+  EXPECT_EQ(first, again);
+  env.reset(43, other);
+  EXPECT_NE(first, other);
+  env.reset(42, first);
+  env.reset(std::nullopt, next);
+  EXPECT_NE(first, next);
+}
+
+TEST(CartPole, ProtocolErrors) {
+  CartPole env({});
+  std::vector<float> obs(4);
+  EXPECT_THROW(step_with(env, 0.0f, obs), EnvUsageError);
+  env.reset(0, obs);
+  for (float bad : {0.5f, 2.0f, -1.0f, std::nanf("")}) EXPECT_THROW(step_with(env, bad, obs), EnvUsageError) << bad;
+  const float two[2] = {0.0f, 1.0f};
+  try {
+    env.step(two, obs);
+    FAIL() << "a two-float action was accepted";
+  } catch (const EnvUsageError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("expected 1"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("found 2"), std::string::npos) << msg;
+  }
+  std::vector<float> short_obs(3);
+  EXPECT_THROW(step_with(env, 1.0f, short_obs), EnvUsageError);
+  EXPECT_NO_THROW(step_with(env, 1.0f, obs));
+}
+
+TEST(CartPole, ParametersReachTheConfig) {
+  Params given;
+  given.set("max_episode_steps", std::int64_t{200});
+  const CartPole::Config c = CartPole::config_from(apply_schema(CartPole::schema(), given));
+  EXPECT_EQ(c.max_episode_steps, 200);
+  EXPECT_EQ(CartPole(c).spec().max_episode_steps, 200);
+  EXPECT_EQ(CartPole::config_from(apply_schema(CartPole::schema(), Params{})).max_episode_steps, 500);
+  Params zero;
+  zero.set("max_episode_steps", std::int64_t{0});
+  EXPECT_THROW(apply_schema(CartPole::schema(), zero), ParamError);
+}
+
 // ---- DeepSea ----
 
 TEST(DeepSea, AllRightPathEarnsTheTreasure) {
@@ -419,7 +619,7 @@ TEST(DeepSea, StochasticVariantDependsOnTheSeedOnly) {
 
 // ---- registration ----
 
-TEST(ClassicPlugin, RegistersThreeWorkingEnvs) {
+TEST(ClassicPlugin, RegistersFourWorkingEnvs) {
   const PluginDescriptor* d = xplore_plugin_descriptor();
   ASSERT_NE(d, nullptr);
   EXPECT_EQ(d->abi_version, kAbiVersion);
@@ -436,7 +636,8 @@ TEST(ClassicPlugin, RegistersThreeWorkingEnvs) {
     env->reset(0, obs);
     EXPECT_TRUE(env->spec().observation.contains(obs)) << e.id;
   }
-  EXPECT_EQ(ids, (std::set<std::string>{"classic/Pendulum-v1", "classic/MountainCarContinuous-v0", "classic/DeepSea-v0"}));
+  EXPECT_EQ(ids, (std::set<std::string>{"classic/Pendulum-v1", "classic/MountainCarContinuous-v0", "classic/CartPole-v1",
+                                        "classic/DeepSea-v0"}));
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
-// Registration of the classic envs: Pendulum, MountainCarContinuous and DeepSea.
+// Registration of the classic envs: Pendulum, MountainCarContinuous, CartPole and DeepSea.
 #include <memory>
 
+#include "cartpole.h"
 #include "deep_sea.h"
 #include "mountain_car_continuous.h"
 #include "pendulum.h"
@@ -19,6 +20,11 @@ XPLORE_PLUGIN("classic", "1.0.0", registry) {
                    "Drive an underpowered car up a hill; +100 at the flag (Gym MountainCarContinuous-v0)",
                    MountainCarContinuous::schema(), [](const Params& p, const EnvContext&) -> std::unique_ptr<Env> {
                      return std::make_unique<MountainCarContinuous>(MountainCarContinuous::config_from(p));
+                   });
+
+  registry.add_env("classic/CartPole-v1", "Balance a pole on a cart by pushing it left or right (Gym CartPole-v1)",
+                   CartPole::schema(), [](const Params& p, const EnvContext&) -> std::unique_ptr<Env> {
+                     return std::make_unique<CartPole>(CartPole::config_from(p));
                    });
 
   registry.add_env("classic/DeepSea-v0", "bsuite DeepSea: an N x N grid where only going right every step pays",
