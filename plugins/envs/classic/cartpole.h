@@ -55,6 +55,21 @@ class CartPole : public Env {
   // The pole's angular velocity in radians per second.
   double theta_dot() const { return theta_dot_; }
 
+  // Mid-episode state for exact checkpoints.
+  bool save_state(ArchiveWriter& out) const override {
+    const double s[4] = {x_, x_dot_, theta_, theta_dot_};
+    save_env_state(out, rng_, episode_, s);
+    return true;
+  }
+  void load_state(const ArchiveReader& in) override {
+    double s[4];
+    load_env_state(in, rng_, episode_, s);
+    x_ = s[0];
+    x_dot_ = s[1];
+    theta_ = s[2];
+    theta_dot_ = s[3];
+  }
+
  private:
   void write_observation(std::span<float> observation) const;
 

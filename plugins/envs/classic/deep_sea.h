@@ -54,6 +54,20 @@ class DeepSea : public Env {
   // The agent's column.
   int column() const { return column_; }
 
+  // Mid-episode state for exact checkpoints.
+  bool save_state(ArchiveWriter& out) const override {
+    const double s[3] = {static_cast<double>(row_), static_cast<double>(column_), static_cast<double>(reached_goal_)};
+    save_env_state(out, rng_, episode_, s);
+    return true;
+  }
+  void load_state(const ArchiveReader& in) override {
+    double s[3];
+    load_env_state(in, rng_, episode_, s);
+    row_ = static_cast<int>(s[0]);
+    column_ = static_cast<int>(s[1]);
+    reached_goal_ = s[2] != 0;
+  }
+
  private:
   void write_observation(std::span<float> observation) const;
 

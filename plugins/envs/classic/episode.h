@@ -7,6 +7,7 @@
 #include <span>
 #include <string>
 
+#include "xplore/archive.h"
 #include "xplore/env.h"
 #include "xplore/rng.h"
 
@@ -50,6 +51,19 @@ class EpisodeGuard {
     if (ended) running_ = false;
   }
 
+  // The guard's state, for an env's save_state / load_state.
+  void save(ArchiveWriter& out) const {
+    const std::uint64_t v[3] = {running_, ever_started_, static_cast<std::uint64_t>(steps_)};
+    out.put_u64s("episode", v);
+  }
+  void load(const ArchiveReader& in) {
+    std::uint64_t v[3];
+    in.get_u64s("episode", v);
+    running_ = v[0] != 0;
+    ever_started_ = v[1] != 0;
+    steps_ = static_cast<int>(v[2]);
+  }
+
   bool running() const { return running_; }
   int steps() const { return steps_; }
   const std::string& env_name() const { return env_name_; }
@@ -60,6 +74,21 @@ class EpisodeGuard {
   bool ever_started_ = false;
   int steps_ = 0;
 };
+
+// An env's whole mid-episode state: its stream, its episode guard and its physical state.
+inline void save_env_state(ArchiveWriter& out, const Rng& rng, const EpisodeGuard& episode,
+                           std::span<const double> state) {
+  out.put_rng("rng", rng);
+  episode.save(out);
+  out.put_doubles("state", state);
+}
+
+// Restores what save_env_state wrote; `state` must have the size that was saved.
+inline void load_env_state(const ArchiveReader& in, Rng& rng, EpisodeGuard& episode, std::span<double> state) {
+  in.get_rng("rng", rng);
+  episode.load(in);
+  in.get_doubles("state", state);
+}
 
 // Applies Gymnasium's seeding rule: an explicit seed restarts the stream, none continues it.
 inline void reseed(Rng& rng, std::optional<std::uint64_t> seed) {

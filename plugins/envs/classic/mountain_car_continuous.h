@@ -46,6 +46,19 @@ class MountainCarContinuous : public Env {
   // The car's velocity.
   double velocity() const { return velocity_; }
 
+  // Mid-episode state for exact checkpoints.
+  bool save_state(ArchiveWriter& out) const override {
+    const double s[2] = {position_, velocity_};
+    save_env_state(out, rng_, episode_, s);
+    return true;
+  }
+  void load_state(const ArchiveReader& in) override {
+    double s[2];
+    load_env_state(in, rng_, episode_, s);
+    position_ = s[0];
+    velocity_ = s[1];
+  }
+
  private:
   void write_observation(std::span<float> observation) const;
 

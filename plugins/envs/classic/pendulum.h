@@ -48,6 +48,19 @@ class Pendulum : public Env {
   // Wraps an angle into [-pi, pi), as Gym's angle_normalize does.
   static double normalize_angle(double x);
 
+  // Mid-episode state for exact checkpoints.
+  bool save_state(ArchiveWriter& out) const override {
+    const double s[2] = {theta_, theta_dot_};
+    save_env_state(out, rng_, episode_, s);
+    return true;
+  }
+  void load_state(const ArchiveReader& in) override {
+    double s[2];
+    load_env_state(in, rng_, episode_, s);
+    theta_ = s[0];
+    theta_dot_ = s[1];
+  }
+
  private:
   void write_observation(std::span<float> observation) const;
 

@@ -158,6 +158,40 @@ TEST_P(EnvConformance, truncates_at_the_limit) {
   }
 }
 
+TEST_P(EnvConformance, saved_state_continues_identically) {
+  auto env = make();
+  const auto& spec = env->spec();
+  std::vector<float> obs(spec.observation.dim()), act(spec.action.dim());
+  Rng rng(21);
+  env->reset(5, obs);
+  // step into the episode, then save mid-way
+  const int before = std::max(1, spec.max_episode_steps / 3);
+  for (int t = 0; t < before; ++t) {
+    random_action(spec.action, rng, act);
+    const StepResult r = env->step(act, obs);
+    if (r.terminated || r.truncated) env->reset(std::nullopt, obs);
+  }
+  ArchiveWriter w;
+  if (!env->save_state(w)) GTEST_SKIP() << "the env does not save its state (checkpoints wait for episode ends)";
+  const auto bytes = w.serialize();
+  auto continue_from = [&](Env& e, Rng actions) {
+    std::vector<float> trace, o(spec.observation.dim()), a(spec.action.dim());
+    for (int t = 0; t < spec.max_episode_steps + 5; ++t) {
+      random_action(spec.action, actions, a);
+      const StepResult r = e.step(a, o);
+      trace.insert(trace.end(), o.begin(), o.end());
+      trace.push_back(r.reward);
+      trace.push_back(r.terminated ? 1.0f : 0.0f);
+      if (r.terminated || r.truncated) e.reset(std::nullopt, o);
+    }
+    return trace;
+  };
+  const auto original = continue_from(*env, rng);
+  auto restored = make();
+  restored->load_state(ArchiveReader::parse(bytes));
+  EXPECT_EQ(continue_from(*restored, rng), original) << "a fresh env loaded from the saved state diverges";
+}
+
 TEST_P(EnvConformance, goal_reward_matches_step) {
   auto env = make();
   const auto& spec = env->spec();
