@@ -20,3 +20,16 @@ add_test(NAME learning.cartpole_ddqn
   COMMAND ${expect} $<TARGET_FILE:xplore> ${PROJECT_SOURCE_DIR}/experiments/ddqn/cartpole.toml
           ${CMAKE_CURRENT_BINARY_DIR}/cartpole_ddqn eval_return 475 --best)
 set_tests_properties(learning.cartpole_ddqn PROPERTIES LABELS learning TIMEOUT 600)
+
+# QXplore escapes MountainCarContinuous's do-nothing maximum; epsilon-greedy does not
+# (issue 4): the final greedy evaluation reaches the goal in >= 4 of 5 seeds with QXplore
+# and in <= 1 of 5 with epsilon-greedy, at the same learner, noise and env-step budget
+set(seeds ${CMAKE_CURRENT_SOURCE_DIR}/seeds_reaching.sh)
+add_test(NAME learning.mountain_car_qxplore
+  COMMAND ${seeds} $<TARGET_FILE:xplore> ${PROJECT_SOURCE_DIR}/experiments/qxplore/mountain_car_qxplore.toml
+          ${CMAKE_CURRENT_BINARY_DIR}/mountain_car_qxplore 1,2,3,4,5 0.5 4 5)
+set_tests_properties(learning.mountain_car_qxplore PROPERTIES LABELS learning TIMEOUT 900)
+add_test(NAME learning.mountain_car_epsilon_greedy
+  COMMAND ${seeds} $<TARGET_FILE:xplore> ${PROJECT_SOURCE_DIR}/experiments/qxplore/mountain_car_epsilon_greedy.toml
+          ${CMAKE_CURRENT_BINARY_DIR}/mountain_car_epsilon_greedy 1,2,3,4,5 0.5 0 1)
+set_tests_properties(learning.mountain_car_epsilon_greedy PROPERTIES LABELS learning TIMEOUT 900)

@@ -20,7 +20,7 @@ target=$((2 + RANDOM % (rows_total - 4)))
 jitter=$(awk -v r="$RANDOM" 'BEGIN { printf "%.3f", (r % 100) / 1000.0 }')
 run_dir=""
 for _ in $(seq 1 1200); do
-  metrics=$(find "$work/killed" -name metrics.csv 2>/dev/null | head -n 1)
+  metrics=$(find "$work/killed" -name metrics.csv 2>/dev/null | head -n 1 || true)
   if [[ -n $metrics ]]; then
     run_dir=$(dirname "$metrics")
     (($(wc -l <"$metrics") - 1 >= target)) && break

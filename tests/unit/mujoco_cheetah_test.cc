@@ -1,8 +1,11 @@
 // Physics checks of the cheetah tasks: the model's figures, zero action, a scripted gait,
-// and the sparse rewards switching exactly at their thresholds.
+// the sparse rewards switching exactly at their thresholds, and a saved state resuming
+// bit for bit.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <limits>
 #include <numbers>
@@ -10,6 +13,8 @@
 
 #include "envs/mujoco/cheetah_rewards.h"
 #include "envs/mujoco/half_cheetah.h"
+#include "xplore/archive.h"
+#include "xplore/rng.h"
 
 namespace xplore::mujoco {
 namespace {
@@ -189,6 +194,71 @@ TEST(HalfCheetah, MissingModelFolderIsAParamError) {
   HalfCheetah::Config c;
   c.model_dir = "/nonexistent/folder";
   EXPECT_THROW(HalfCheetah{c}, ParamError);
+}
+
+// Takes `steps` random steps from where the env is, resetting without a seed whenever an
+// episode ends; returns every observation and step result as raw bits.
+std::vector<std::uint32_t> run_recorded(HalfCheetah& env, Rng actions, int steps) {
+  std::vector<float> obs(17), a(6);
+  std::vector<std::uint32_t> bits;
+  auto put = [&bits](float x) { bits.push_back(std::bit_cast<std::uint32_t>(x)); };
+  for (int k = 0; k < steps; ++k) {
+    for (float& x : a) x = actions.uniform(-1.0f, 1.0f);
+    const StepResult r = env.step(a, obs);
+    for (float x : obs) put(x);
+    put(r.reward);
+    put(r.is_success);
+    bits.push_back(r.terminated * 2u + r.truncated);
+    if (r.terminated || r.truncated) {
+      env.reset(std::nullopt, obs);
+      for (float x : obs) put(x);
+    }
+  }
+  return bits;
+}
+
+TEST(HalfCheetah, SavedStateResumesBitForBit) {
+  for (CheetahTask task : {CheetahTask::run, CheetahTask::sparse, CheetahTask::local_max_escape}) {
+    SCOPED_TRACE(HalfCheetah::id(task));
+    // k random steps of a 40-step episode, the feet on the ground, then save
+    const int k = 25, m = 40;
+    HalfCheetah original = make_env(task, 40);
+    std::vector<float> obs(17), a(6);
+    original.reset(5, obs);
+    Rng before(17);
+    for (int t = 0; t < k; ++t) {
+      for (float& x : a) x = before.uniform(-1.0f, 1.0f);
+      original.step(a, obs);
+    }
+    EXPECT_GT(original.data()->ncon, 0);
+    ArchiveWriter saved;
+    ASSERT_TRUE(original.save_state(saved));
+    const std::vector<std::uint8_t> bytes = saved.serialize();
+
+    // a fresh env, never reset, given the saved state
+    HalfCheetah restored = make_env(task, 40);
+    restored.load_state(ArchiveReader::parse(bytes));
+    EXPECT_EQ(restored.x(), original.x());
+    // m more steps of the same actions for both, on past the episode's end into one
+    // begun without a seed
+    const auto expected = run_recorded(original, Rng(18), m);
+    const auto got = run_recorded(restored, Rng(18), m);
+    ASSERT_EQ(got.size(), expected.size());
+    const auto first = std::mismatch(got.begin(), got.end(), expected.begin());
+    EXPECT_TRUE(first.first == got.end()) << "first difference at value " << (first.first - got.begin());
+  }
+}
+
+TEST(HalfCheetah, LoadStateRejectsAnotherTasksState) {
+  HalfCheetah run = make_env(CheetahTask::run);
+  std::vector<float> obs(17);
+  run.reset(1, obs);
+  ArchiveWriter saved;
+  run.save_state(saved);
+  HalfCheetah sparse = make_env(CheetahTask::sparse);
+  EXPECT_THROW(sparse.load_state(ArchiveReader::from(saved)), ArchiveError);
+  const std::vector<float> zero(6, 0.0f);
+  EXPECT_THROW(sparse.step(zero, obs), EnvUsageError);  // unchanged: still before its first reset
 }
 
 }  // namespace

@@ -1,16 +1,23 @@
 // Physics checks of the Fetch tasks: scripted policies succeed, random ones mostly fail,
-// the goal layout and compute_reward agree with step, and the gripper obeys the mocap.
+// the goal layout and compute_reward agree with step, the gripper obeys the mocap, and a
+// saved state resumes bit for bit.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <memory>
+#include <numbers>
+#include <string>
 #include <vector>
 
 #include "envs/mujoco/fetch.h"
+#include "xplore/archive.h"
 #include "xplore/rng.h"
 
 namespace xplore::mujoco {
@@ -35,6 +42,7 @@ struct View {
   float object(int i) const { return o[3 + i]; }
   float finger(int i) const { return o[9 + i]; }
   float object_velocity(int i) const { return o[14 + i] + o[20 + i]; }  // relative + grip, times dt
+  float grip_velocity(int i) const { return o[20 + i]; }                // times dt
   float goal(int i) const { return o[Fetch::kDesiredOffset + i]; }
 };
 
@@ -86,57 +94,142 @@ Policy make_pusher() {
   };
 }
 
-// Slide: get behind the puck on the line from the goal, then push it towards the goal with
-// a velocity command (at most 1.2 m/s, at most 0.4 m/s faster than the puck) whose speed
-// falls towards the goal at 0.75 m/s^2: table friction alone stops the puck at about
-// 0.94 m/s^2, so it stays against the fingers, stops near where they stop, and does not
-// coast past the goal if contact is lost. If it strays, wait for it to stop and start over.
+// the shut fingers seen from above: a box of half-size (0.02, 0.013) around the grip point
+constexpr double kFingersHalfX = 0.02, kFingersHalfY = 0.013, kPuckRadius = 0.025;
+
+// Slide: push the puck from behind, along the line from the puck to the goal, at the speed
+// from which it would come to rest at the goal decelerating at 0.8 m/s^2, a little gentler
+// than table friction's 0.98 m/s^2. The fingers bring the puck up to that speed, then ride
+// just behind it, pushing it on when it falls short and dropping back when it runs fast,
+// so far goals are reached in time and near ones are not overshot. A corner of the
+// fingers pushes through the puck's centre along the line (a face would push along its
+// own normal only), and the line turns across the puck's heading by as much as the
+// heading strays from the goal. If the puck comes to rest away from the goal, the gripper
+// goes round and pushes again. The policy keeps its own copy of the mocap target (home
+// plus every move), so it says where the target goes, not where the lagging gripper is.
 Policy make_slider() {
-  return [](const View& v, int, std::span<float> a) {
-    a[3] = -1.0f;
-    const double ox = v.object(0), oy = v.object(1), oz = v.object(2);
-    double dx = v.goal(0) - ox, dy = v.goal(1) - oy;
-    const double dist = std::hypot(dx, dy);
-    const double speed = std::hypot(v.object_velocity(0), v.object_velocity(1)) / 0.04;
-    if (dist < 0.015) return;  // there: hold still
-    dx /= dist;
-    dy /= dist;
-    const double rx = v.grip(0) - ox, ry = v.grip(1) - oy;
-    const double along = rx * dx + ry * dy;
-    const double side = -rx * dy + ry * dx;
-    const double contact = 0.045;
-    const bool low = v.grip(2) < oz + 0.015;
-    if (low && along < -(contact - 0.015) && std::abs(side) < 0.03) {
-      const double wanted = std::min({1.2, std::sqrt(2.0 * 0.75 * std::max(dist - 0.01, 0.0)), speed + 0.4});
-      const double gap = std::clamp(-along - 0.06, 0.0, 0.02);  // close it if clearly not touching
-      const double forward = (wanted * 0.04 + gap) / Fetch::kMaxMove;
-      // steer by the puck's heading: aim the fingers past the goal line by as much as the
-      // puck's own motion strays from it
-      double hx = dx, hy = dy;
-      if (speed > 0.1) {
-        const double vx = v.object_velocity(0) / 0.04 / speed, vy = v.object_velocity(1) / 0.04 / speed;
-        hx = dx + 0.5 * (dx - vx);
-        hy = dy + 0.5 * (dy - vy);
-        const double n = std::hypot(hx, hy);
-        hx /= n;
-        hy /= n;
+  struct State {
+    std::array<double, 3> mocap{};  // the mocap target
+    bool pushing = false;
+    double speed = 0.0;           // the gripper's speed along the push
+    double nx = 1.0, ny = 0.0;    // the push direction
+    double n0x = 1.0, n0y = 0.0;  // the push direction when the push began
+    bool corner = false;
+    double cx = 0.0, cy = 0.0;  // the corner in use, from the grip point
+    double ox = 0.0, oy = 0.0;  // the puck's centre from the grip point at contact
+  };
+  auto s = std::make_shared<State>();
+  return [s](const View& v, int t, std::span<float> a) {
+    const FetchFigures& f = Fetch::figures(FetchTask::slide);
+    const double dt = 0.04, z0 = f.home[2], r = kPuckRadius;
+    if (t == 0) {
+      *s = State{};
+      for (int i = 0; i < 3; ++i) s->mocap[i] = v.grip(i);
+    }
+    const double px = v.object(0), py = v.object(1);
+    const double vx = v.object_velocity(0) / dt, vy = v.object_velocity(1) / dt;
+    const double speed = std::hypot(vx, vy);
+    const double gx = v.goal(0) - px, gy = v.goal(1) - py, dist = std::hypot(gx, gy);
+    std::array<double, 3> want = s->mocap;  // hold still unless a phase below says otherwise
+
+    // where the fingers touch for a push along n: a face when n is within 1 degree of its
+    // normal, else the corner whose outward normals span n
+    auto choose_contact = [&](double nx, double ny) {
+      const double face = std::sin(std::numbers::pi / 180.0);
+      s->nx = nx;
+      s->ny = ny;
+      s->corner = std::abs(nx) >= face && std::abs(ny) >= face;
+      if (s->corner) {
+        s->cx = nx > 0 ? kFingersHalfX : -kFingersHalfX;
+        s->cy = ny > 0 ? kFingersHalfY : -kFingersHalfY;
+        s->ox = s->cx + r * nx;
+        s->oy = s->cy + r * ny;
+      } else if (std::abs(ny) < face) {  // the front or back face, on one finger, clear of the slit
+        s->ox = nx > 0 ? kFingersHalfX + r : -(kFingersHalfX + r);
+        s->oy = 0.007;
+      } else {  // a side face
+        s->ox = 0.0;
+        s->oy = ny > 0 ? kFingersHalfY + r : -(kFingersHalfY + r);
       }
-      a[0] = static_cast<float>(std::clamp(forward * hx, -1.0, 1.0));
-      a[1] = static_cast<float>(std::clamp(forward * hy, -1.0, 1.0));
-      a[2] = static_cast<float>(std::clamp((oz - v.grip(2)) / Fetch::kMaxMove, -1.0, 1.0));
-      return;
+    };
+
+    if (!s->pushing && speed < 0.03 && dist > 0.035) {
+      // get behind the puck, 4 mm short of touching it, at the start height; over the top
+      // when the straight way passes within reach of it
+      choose_contact(gx / dist, gy / dist);
+      const double sx = px - s->ox - 0.004 * s->nx, sy = py - s->oy - 0.004 * s->ny;
+      const double grip_x = v.grip(0), grip_y = v.grip(1);
+      const double to_start = std::hypot(grip_x - sx, grip_y - sy);
+      const double reach = r + 0.035;  // the puck's radius, the fingers' half-diagonal, a margin
+      // the point of the straight way to the start nearest the puck
+      const double ex = sx - grip_x, ey = sy - grip_y, len2 = ex * ex + ey * ey;
+      const double u = len2 > 0 ? std::clamp(((px - grip_x) * ex + (py - grip_y) * ey) / len2, 0.0, 1.0) : 0.0;
+      const bool way_clear = std::hypot(grip_x + u * ex - px, grip_y + u * ey - py) >= reach;
+      const bool low = v.grip(2) < z0 + 0.035;
+      const double over = z0 + 0.05;
+      if (to_start < 0.003) {
+        want = {sx, sy, z0};
+        const double grip_speed = std::hypot(v.grip_velocity(0), v.grip_velocity(1)) / dt;
+        if (grip_speed < 0.05 && std::abs(v.grip(2) - z0) < 0.003) {
+          s->pushing = true;
+          s->speed = 0.0;
+          s->n0x = s->nx;
+          s->n0y = s->ny;
+        }
+      } else if (way_clear || to_start < 0.01) {
+        want = {sx, sy, z0};
+      } else if (low && std::hypot(grip_x - px, grip_y - py) < reach + 0.07) {
+        want = {grip_x, grip_y, over};  // straight up first
+      } else {
+        want = {sx, sy, over};
+      }
     }
-    if (speed > 0.05) return;  // lost it while it moves: wait for it to stop, not to hit it
-    const double px = ox - dx * (contact + 0.02), py = oy - dy * (contact + 0.02);
-    const double to_start = std::hypot(v.grip(0) - px, v.grip(1) - py);
-    const double clear = oz + 0.05;
-    if (to_start > 0.01 && v.grip(2) < clear - 0.01 && std::hypot(rx, ry) < contact + 0.03) {
-      move_towards(v, {v.grip(0), v.grip(1), clear + 0.01}, 1.0, a);
-    } else if (to_start > 0.01) {
-      move_towards(v, {px, py, to_start > 0.03 ? clear : v.grip(2)}, 1.0, a);
-    } else {
-      move_towards(v, {px, py, oz}, 1.0, a);
+
+    if (s->pushing) {
+      // the speed to come to rest at the goal, reached gradually (half the gap per step)
+      // so that the fingers do not kick the puck past it
+      const double along = dist > 0.03 ? dist : gx * s->nx + gy * s->ny;
+      const double needed = std::sqrt(2.0 * 0.8 * std::max(along - speed * dt, 0.0));
+      s->speed = std::min({s->speed + std::clamp(0.5 * (needed - s->speed), 0.03, 0.3), needed, 1.25});
+      // steer while far enough for the direction to the goal to be steady
+      double nx = s->nx, ny = s->ny;
+      if (dist > 0.03) {
+        nx = gx / dist;
+        ny = gy / dist;
+        if (speed > 0.1) {
+          nx += 0.5 * (gx / dist - vx / speed);
+          ny += 0.5 * (gy / dist - vy / speed);
+        }
+        const double n = std::hypot(nx, ny);
+        nx /= n;
+        ny /= n;
+      }
+      s->nx = nx;
+      s->ny = ny;
+      if (s->corner) {
+        s->ox = s->cx + r * nx;
+        s->oy = s->cy + r * ny;
+      }
+      // along n at the push speed; across n, towards where the contact lines up with the
+      // puck's centre at the next step, at most 5 mm a step
+      const double mx = s->mocap[0] + s->speed * dt * nx, my = s->mocap[1] + s->speed * dt * ny;
+      const double lx = px + vx * dt - s->ox, ly = py + vy * dt - s->oy;
+      const double across = std::clamp(-(lx - mx) * ny + (ly - my) * nx, -0.005, 0.005);
+      want = {mx - ny * across, my + nx * across, z0};
+      // done when the puck is there or has crossed the goal's line across the push
+      if (dist < 0.01 || gx * s->n0x + gy * s->n0y < 0.003) {
+        s->pushing = false;
+        want = s->mocap;
+      }
     }
+
+    // the action moves the mocap target by a * 0.05, clamped to the workspace, as the env does
+    for (int i = 0; i < 3; ++i) {
+      a[i] = static_cast<float>(std::clamp((want[i] - s->mocap[i]) / Fetch::kMaxMove, -1.0, 1.0));
+      s->mocap[i] = std::clamp(s->mocap[i] + static_cast<double>(a[i]) * Fetch::kMaxMove, f.workspace_low[i],
+                               f.workspace_high[i]);
+    }
+    a[3] = -1.0f;
   };
 }
 
@@ -227,9 +320,7 @@ TEST(FetchPush, ScriptedPusherSucceeds) {
 }
 
 TEST(FetchSlide, ScriptedSliderSucceeds) {
-  // the issue asks 0.9; this pusher reaches 0.76 (it runs out of time or lets the puck
-  // stray sideways on the far goals), so the bar here is what it reaches, not the target
-  check_scripted(FetchTask::slide, [](int) { return make_slider(); }, 0.7);
+  check_scripted(FetchTask::slide, [](int) { return make_slider(); }, 0.9);
 }
 
 TEST(FetchPickAndPlace, ScriptedPickerSucceeds) {
@@ -313,6 +404,116 @@ TEST(Fetch, GripperFollowsTheMocapAndFingersObeyTheTask) {
     EXPECT_NEAR(obs[9], free_fingers ? 0.05 : 0.0, 2e-3);
     EXPECT_NEAR(obs[10], free_fingers ? 0.05 : 0.0, 2e-3);
   }
+}
+
+// the scripted policy of a task
+Policy scripted(FetchTask task) {
+  switch (task) {
+    case FetchTask::push: return make_pusher();
+    case FetchTask::slide: return make_slider();
+    case FetchTask::pick_and_place: return make_picker();
+  }
+  return make_pusher();
+}
+
+// whether any finger or the palm touches the object now
+bool gripper_touches_object(const Fetch& env) {
+  const mjModel* m = env.model();
+  const mjData* d = env.data();
+  const int object = mj_name2id(m, mjOBJ_BODY, "object");
+  for (int i = 0; i < d->ncon; ++i) {
+    const int b1 = m->geom_bodyid[d->contact[i].geom1], b2 = m->geom_bodyid[d->contact[i].geom2];
+    const int other = b1 == object ? b2 : b2 == object ? b1 : -1;
+    if (other < 0) continue;
+    const std::string body = mj_id2name(m, mjOBJ_BODY, other);
+    if (body == "gripper" || body == "finger_l" || body == "finger_r") return true;
+  }
+  return false;
+}
+
+// Takes `steps` steps from where the env is (`obs` its last observation, `t` its step in
+// the episode), with actions from `act`, resetting without a seed whenever an episode
+// ends; returns every observation and step result as raw bits.
+std::vector<std::uint32_t> run_recorded(Fetch& env, std::vector<float> obs, int t, int steps,
+                                        const std::function<void(const View&, int, std::span<float>)>& act) {
+  std::vector<std::uint32_t> bits;
+  auto put = [&bits](float x) { bits.push_back(std::bit_cast<std::uint32_t>(x)); };
+  for (int k = 0; k < steps; ++k) {
+    std::array<float, 4> a{};
+    act(View{obs}, t++, a);
+    const StepResult r = env.step(a, obs);
+    for (float x : obs) put(x);
+    put(r.reward);
+    put(r.is_success);
+    bits.push_back(r.terminated * 2u + r.truncated);
+    if (r.terminated || r.truncated) {
+      env.reset(std::nullopt, obs);
+      for (float x : obs) put(x);
+      t = 0;
+    }
+  }
+  return bits;
+}
+
+TEST(Fetch, SavedStateResumesBitForBit) {
+  for (FetchTask task : {FetchTask::push, FetchTask::slide, FetchTask::pick_and_place}) {
+    SCOPED_TRACE(name(task));
+    // k steps of the scripted policy: until the gripper is on the object, so that the
+    // saved warm start holds contact forces
+    const int m = 60;
+    Fetch original = make_env(task);
+    std::vector<float> obs(Fetch::kFlatDim);
+    original.reset(21, obs);
+    Policy policy = scripted(task);
+    int k = 0;
+    while (k < 30 && !(k >= 8 && gripper_touches_object(original))) {
+      std::array<float, 4> a{};
+      policy(View{obs}, k++, a);
+      original.step(a, obs);
+    }
+    ASSERT_LT(k, 30) << "the gripper never reached the object";
+    ArchiveWriter saved;
+    ASSERT_TRUE(original.save_state(saved));
+    const std::vector<std::uint8_t> bytes = saved.serialize();
+
+    // m more steps of the policy, on past the episode's end into one begun without a seed
+    std::vector<std::array<float, 4>> actions;
+    const auto expected = run_recorded(original, obs, k, m, [&](const View& v, int t, std::span<float> a) {
+      policy(v, t, a);
+      actions.emplace_back();
+      std::copy(a.begin(), a.end(), actions.back().begin());
+    });
+
+    // a fresh env, never reset, given the saved state, takes the same actions
+    Fetch restored = make_env(task);
+    restored.load_state(ArchiveReader::parse(bytes));
+    std::size_t next = 0;
+    const auto got = run_recorded(restored, obs, k, m, [&](const View&, int, std::span<float> a) {
+      std::copy(actions[next].begin(), actions[next].end(), a.begin());
+      ++next;
+    });
+    ASSERT_EQ(got.size(), expected.size());
+    const auto first = std::mismatch(got.begin(), got.end(), expected.begin());
+    EXPECT_TRUE(first.first == got.end()) << "first difference at value " << (first.first - got.begin());
+  }
+}
+
+TEST(Fetch, LoadStateRejectsAnotherEnvsStateAndChangesNothing) {
+  Fetch push = make_env(FetchTask::push);
+  std::vector<float> obs(Fetch::kFlatDim);
+  push.reset(1, obs);
+  ArchiveWriter saved;
+  push.save_state(saved);
+
+  // another task's state
+  Fetch slide = make_env(FetchTask::slide);
+  EXPECT_THROW(slide.load_state(ArchiveReader::from(saved)), ArchiveError);
+  // a state whose physics does not fit the model: refused, and the env is left as it was
+  saved.put_doubles("mj_qpos", std::vector<double>(3, 0.0));
+  Fetch fresh = make_env(FetchTask::push);
+  EXPECT_THROW(fresh.load_state(ArchiveReader::from(saved)), ArchiveError);
+  const float zero[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+  EXPECT_THROW(fresh.step(zero, obs), EnvUsageError);  // still before its first reset
 }
 
 }  // namespace

@@ -3,9 +3,11 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
 #include <span>
 #include <string>
 
+#include "xplore/archive.h"
 #include "xplore/env.h"
 
 namespace xplore::mujoco {
@@ -52,6 +54,24 @@ class EpisodeGuard {
     const bool truncated = steps_ >= max_episode_steps;
     if (truncated) running_ = false;
     return truncated;
+  }
+
+  // Writes the env id and the guard's state (running, ever started, steps) for save_state.
+  void save(ArchiveWriter& out) const {
+    out.put_string("env", env_id_);
+    const std::uint64_t v[3] = {running_, ever_started_, static_cast<std::uint64_t>(steps_)};
+    out.put_u64s("episode", v);
+  }
+
+  // Restores what save wrote; throws ArchiveError when it was saved by another env.
+  void load(const ArchiveReader& in) {
+    const std::string saved_by = in.get_string("env");
+    if (saved_by != env_id_) throw ArchiveError(env_id_ + ": cannot load a state saved by " + saved_by);
+    std::uint64_t v[3];
+    in.get_u64s("episode", v);
+    running_ = v[0] != 0;
+    ever_started_ = v[1] != 0;
+    steps_ = static_cast<int>(v[2]);
   }
 
   bool running() const { return running_; }

@@ -190,6 +190,28 @@ StepResult Fetch::step(std::span<const float> action, std::span<float> observati
   return r;
 }
 
+bool Fetch::save_state(ArchiveWriter& out) const {
+  episode_.save(out);
+  out.put_rng("rng", rng_);
+  out.put_doubles("goal", goal_);
+  sim_.save(out);
+  return true;
+}
+
+void Fetch::load_state(const ArchiveReader& in) {
+  // read everything before changing anything, so a bad archive leaves the env as it was
+  EpisodeGuard episode = episode_;
+  episode.load(in);
+  Rng rng;
+  in.get_rng("rng", rng);
+  Vec3 goal;
+  in.get_doubles("goal", goal);
+  sim_.load(in);
+  episode_ = std::move(episode);
+  rng_ = rng;
+  goal_ = goal;
+}
+
 float Fetch::compute_reward(std::span<const float> achieved, std::span<const float> desired) const {
   episode_.check_size("achieved goal", achieved.size(), kGoalDim);
   episode_.check_size("desired goal", desired.size(), kGoalDim);

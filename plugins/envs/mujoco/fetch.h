@@ -67,6 +67,10 @@ class Fetch : public Env {
   const EnvSpec& spec() const override { return spec_; }
   void reset(std::optional<std::uint64_t> seed, std::span<float> observation) override;
   StepResult step(std::span<const float> action, std::span<float> observation) override;
+  // Writes the whole state (physics, warm start, episode, goal, random stream); always supported.
+  bool save_state(ArchiveWriter& out) const override;
+  // Restores what save_state wrote, all or nothing; the next step continues bit for bit.
+  void load_state(const ArchiveReader& in) override;
   float compute_reward(std::span<const float> achieved, std::span<const float> desired) const override;
 
   // The goal of the running episode.

@@ -99,6 +99,24 @@ StepResult HalfCheetah::step(std::span<const float> action, std::span<float> obs
   return r;
 }
 
+bool HalfCheetah::save_state(ArchiveWriter& out) const {
+  episode_.save(out);
+  out.put_rng("rng", rng_);
+  sim_.save(out);
+  return true;
+}
+
+void HalfCheetah::load_state(const ArchiveReader& in) {
+  // read everything before changing anything, so a bad archive leaves the env as it was
+  EpisodeGuard episode = episode_;
+  episode.load(in);
+  Rng rng;
+  in.get_rng("rng", rng);
+  sim_.load(in);
+  episode_ = std::move(episode);
+  rng_ = rng;
+}
+
 double HalfCheetah::reward(double x_before, double x_after, std::span<const float> action) const {
   switch (config_.task) {
     case CheetahTask::run: return run_reward(x_before, x_after, dt_, action);

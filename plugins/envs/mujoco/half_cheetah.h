@@ -47,6 +47,10 @@ class HalfCheetah : public Env {
   const EnvSpec& spec() const override { return spec_; }
   void reset(std::optional<std::uint64_t> seed, std::span<float> observation) override;
   StepResult step(std::span<const float> action, std::span<float> observation) override;
+  // Writes the whole state (physics, warm start, episode, random stream); always supported.
+  bool save_state(ArchiveWriter& out) const override;
+  // Restores what save_state wrote, all or nothing; the next step continues bit for bit.
+  void load_state(const ArchiveReader& in) override;
 
   // The reward this task gives for a torso x after a step (run uses x_before and the action too).
   double reward(double x_before, double x_after, std::span<const float> action) const;

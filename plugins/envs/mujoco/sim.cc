@@ -1,7 +1,10 @@
-// A loaded MuJoCo model and its data: loading with MuJoCo's error text, name look-ups.
+// A loaded MuJoCo model and its data: loading with MuJoCo's error text, name look-ups,
+// saving and restoring the physics state.
 #include "sim.h"
 
+#include <algorithm>
 #include <stdexcept>
+#include <vector>
 
 namespace xplore::mujoco {
 
@@ -11,6 +14,55 @@ Sim::Sim(const std::filesystem::path& mjcf) : file_(mjcf.string()) {
   if (!model_) throw std::runtime_error("cannot load MuJoCo model " + file_ + ": " + error);
   data_.reset(mj_makeData(model_.get()));
   if (!data_) throw std::runtime_error("cannot allocate MuJoCo data for " + file_);
+}
+
+namespace {
+
+// the parts of mjData that make up the physics state, with their sizes in this model
+struct StatePart {
+  const char* name;
+  mjtNum* data;
+  int size;
+};
+
+std::vector<StatePart> state_parts(const mjModel* m, mjData* d) {
+  return {{"time", &d->time, 1},
+          {"qpos", d->qpos, m->nq},
+          {"qvel", d->qvel, m->nv},
+          {"act", d->act, m->na},
+          {"qacc_warmstart", d->qacc_warmstart, m->nv},
+          {"ctrl", d->ctrl, m->nu},
+          {"qfrc_applied", d->qfrc_applied, m->nv},
+          {"xfrc_applied", d->xfrc_applied, 6 * m->nbody},
+          {"mocap_pos", d->mocap_pos, 3 * m->nmocap},
+          {"mocap_quat", d->mocap_quat, 4 * m->nmocap},
+          {"userdata", d->userdata, m->nuserdata}};
+}
+
+}  // namespace
+
+void Sim::save(ArchiveWriter& out) const {
+  for (const StatePart& p : state_parts(model_.get(), data_.get())) {
+    out.put_doubles(std::string("mj_") + p.name, {p.data, static_cast<std::size_t>(p.size)});
+  }
+}
+
+void Sim::load(const ArchiveReader& in) {
+  // read every part before touching the data, so a bad archive changes nothing
+  const auto parts = state_parts(model_.get(), data_.get());
+  std::vector<std::vector<mjtNum>> values;
+  for (const StatePart& p : parts) {
+    values.emplace_back(static_cast<std::size_t>(p.size));
+    in.get_doubles(std::string("mj_") + p.name, values.back());
+  }
+  for (std::size_t i = 0; i < parts.size(); ++i) std::copy(values[i].begin(), values[i].end(), parts[i].data);
+  // bring positions, velocities and contacts up to date for readers of the data; MuJoCo
+  // 2.x's mj_forward also overwrites the warm start with its own solution, so the saved
+  // warm start goes back in (the next mj_step must start from it to give the same bits)
+  mjData* d = data_.get();
+  const std::vector<mjtNum> warm_start(d->qacc_warmstart, d->qacc_warmstart + model_->nv);
+  mj_forward(model_.get(), d);
+  std::copy(warm_start.begin(), warm_start.end(), d->qacc_warmstart);
 }
 
 int Sim::id(mjtObj type, const std::string& name) const {

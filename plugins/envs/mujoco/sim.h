@@ -7,6 +7,8 @@
 #include <memory>
 #include <string>
 
+#include "xplore/archive.h"
+
 namespace xplore::mujoco {
 
 class Sim {
@@ -19,6 +21,12 @@ class Sim {
 
   // Resets the data to the model's reference state (clears warm starts and time too).
   void reset() { mj_resetData(model_.get(), data_.get()); }
+
+  // Writes the whole physics state: time, qpos, qvel, act, the warm start, ctrl, applied
+  // forces, mocap poses and user data (what MuJoCo 3's mj_getState calls the full state).
+  void save(ArchiveWriter& out) const;
+  // Restores what save wrote (all or nothing) and brings the derived quantities up to date.
+  void load(const ArchiveReader& in);
 
   // The id of a named object of type `type`; throws std::runtime_error when it is absent.
   int id(mjtObj type, const std::string& name) const;

@@ -188,7 +188,12 @@ void Td3Cem::act(std::span<const float> obs, ActMode mode, std::span<float> acti
   } else {
     score_net_ = &critics_[0];
     score_obs_ = obs.data();
-    cem_.maximize(1, act_cem_rng_, score_fn_, act_norm_.data());
+    // CEM's samples come from a stream keyed by the observation itself: the greedy policy
+    // is a pure function of the networks and the observation, so evaluation episodes
+    // (or any other act() call) never shift the numbers of training
+    const std::string_view bytes(reinterpret_cast<const char*>(obs.data()), obs.size_bytes());
+    Rng per_obs = act_cem_rng_.derive(hash_name(bytes));
+    cem_.maximize(1, per_obs, score_fn_, act_norm_.data());
   }
   to_env_units(act_norm_.data(), action.data());
 }

@@ -2,6 +2,10 @@
      fingers held shut. Scene figures from Gym's robotics v1 (REFERENCE.md section 6). -->
 <mujoco model="fetch_slide">
   <include file="fetch_common.xml"/>
+  <!-- isotropic friction: MuJoCo's default pyramidal cone (Gym's too) brakes a sliding
+       puck along the larger of its x and y velocities only, so a puck struck at an angle
+       keeps its sideways speed and curves; the elliptic cone brakes it along its motion -->
+  <option cone="elliptic"/>
   <worldbody>
     <light directional="true" pos="1.3 0.75 3" dir="0 0 -1"/>
     <!-- contact bits: 1 the gripper and the puck's side, 2 the table, the floor and the

@@ -1,0 +1,70 @@
+// qxplore-v1's settings: the parameter schema and the Config read from validated values.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "xplore/bonus/rnd.h"
+#include "xplore/params.h"
+
+namespace xplore::qxplore {
+
+// The component id this explorer registers under.
+inline constexpr const char* kComponentId = "qxplore-v1";
+
+// What Qx is trained to maximise (or, with a single policy, what is added to r).
+enum class RewardKind {
+  td_abs,             // |delta| of the primary learner (the paper's method)
+  td_signed,          // -delta of the primary learner (ablation)
+  reward_prediction,  // |r - r_hat(s, a)| of a 1-step reward predictor (ablation)
+  rnd,                // random network distillation error of s' (ablation)
+};
+
+// How a behaviour actor perturbs its policy's greedy action.
+enum class NoiseKind {
+  gaussian,  // Box: greedy + N(0, sigma) x half range, clipped
+  uniform,   // Box: a uniform action with probability epsilon, else greedy
+};
+
+// The behaviour noise of both actors (Discrete spaces always use the epsilon schedule).
+struct NoiseConfig {
+  NoiseKind kind = NoiseKind::gaussian;
+  double sigma = 0.1;
+  double epsilon = 1.0;
+  double epsilon_final = 0.01;
+  std::uint64_t decay_start = 0;
+  std::uint64_t decay_steps = 250000;
+};
+
+// The small network of the ablations: the reward predictor or V(s).
+struct AuxConfig {
+  int hidden = 64;
+  int layers = 2;
+  double lr = 1e-3;
+  double gamma = 0.99;  // V(s) only
+  double tau = 0.005;   // V(s) only
+};
+
+struct Config {
+  RewardKind reward = RewardKind::td_abs;
+  bool single_policy = false;
+  double ratio_q = 0.75;   // share of Q's batch drawn from Q's own stream
+  double ratio_qx = 0.75;  // share of Qx's batch drawn from Qx's own stream
+  double rx_scale = 1.0;   // r_x is multiplied by this before use
+  NoiseConfig noise;
+  AuxConfig aux;
+  bonus::RndConfig rnd;
+  Params qx;  // learner settings of Qx that differ from [learner]
+};
+
+// The parameters a manifest may set for qxplore-v1.
+ParamSchema make_schema();
+
+// Reads a Config from parameters already validated against make_schema(); throws
+// ParamError for combinations the schema cannot express.
+Config config_from_params(const Params& p);
+
+// The manifest spelling of a reward kind ("td_abs", ...).
+const char* reward_name(RewardKind kind);
+
+}  // namespace xplore::qxplore
