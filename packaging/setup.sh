@@ -5,7 +5,8 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config git ca-certificates
-  libeigen3-dev libboost-dev libtomlplusplus-dev libmujoco-dev
+  libeigen3-dev libboost-dev libtomlplusplus-dev
+  libmujoco-dev libgl-dev libopengl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox
 )

@@ -1,9 +1,11 @@
 # The MuJoCo envs plugin: the cheetah tasks and the Fetch tasks, on MuJoCo 2.2 (Debian's
-# libmujoco-dev). Skipped with a message where MuJoCo is not installed.
-find_package(mujoco 2.2 CONFIG QUIET)
+# libmujoco-dev, whose CMake package also needs OpenGL's dev files: libgl-dev,
+# libopengl-dev). packaging/setup.sh installs them; to build without this plugin, pass
+# -DXPLORE_EXCLUDE_PLUGINS=mujoco.
+find_package(mujoco 2.2 CONFIG)
 if(NOT mujoco_FOUND)
-  message(STATUS "xplore: libmujoco-dev not found; the mujoco env plugin is not built")
-  return()
+  message(FATAL_ERROR "xplore: MuJoCo 2.2 not found (run packaging/setup.sh: libmujoco-dev, libgl-dev, "
+                      "libopengl-dev), or leave the plugin out with -DXPLORE_EXCLUDE_PLUGINS=mujoco")
 endif()
 
 # Debian's target lists /usr/include/libqhull_r/, which only libqhull-dev provides and
