@@ -17,7 +17,7 @@ foreach(src ${unit_sources})
   endif()
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE xplore_sdk GTest::gtest GTest::gtest_main Eigen3::Eigen)
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/plugins)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/plugins ${PROJECT_SOURCE_DIR}/tests)
   # a test of a first-party plugin compiles that plugin's component sources in
   foreach(plugin envs/classic envs/mujoco learners/td3_cem learners/ddqn explorers/epsilon_greedy explorers/rnd explorers/dora explorers/qxplore)
     get_filename_component(plugin_name ${plugin} NAME)
