@@ -106,27 +106,36 @@ void print_summary(const TrainSummary& s, const fs::path& dir) {
   std::printf("  metrics: %s\n", (dir / "metrics.csv").c_str());
 }
 
+// Loads a manifest (with the command line's overrides) and its plugins and assembles the
+// experiment. On failure prints the error and returns null with `exit_code` set: usage
+// for a manifest problem, failure for anything else. The experiment's components keep
+// their plugins loaded, so the loader need not outlive this call.
+std::unique_ptr<Experiment> assemble(const fs::path& manifest, const CommandLine& cl, int& exit_code) {
+  try {
+    Manifest m = load_manifest(manifest, cl.overrides);
+    auto first = as_paths(cl.plugin_paths);
+    first.insert(first.end(), m.plugin_paths.begin(), m.plugin_paths.end());
+    PluginLoader loader = load_plugins(first);
+    report_failures(loader);
+    return build_experiment(std::move(m), loader);
+  } catch (const ManifestError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    exit_code = kExitUsage;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    exit_code = kExitFailure;
+  }
+  return nullptr;
+}
+
 int cmd_run(const CommandLine& cl) {
   if (cl.positional.size() != 1) {
     std::fprintf(stderr, "usage: xplore run MANIFEST [--set SECTION.KEY=VALUE]... [--force]\n");
     return kExitUsage;
   }
-  std::unique_ptr<Experiment> x;
-  PluginLoader loader;
-  try {
-    Manifest m = load_manifest(cl.positional[0], cl.overrides);
-    auto first = as_paths(cl.plugin_paths);
-    first.insert(first.end(), m.plugin_paths.begin(), m.plugin_paths.end());
-    loader = load_plugins(first);
-    report_failures(loader);
-    x = build_experiment(std::move(m), loader);
-  } catch (const ManifestError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return kExitUsage;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return kExitFailure;
-  }
+  int failed = 0;
+  auto x = assemble(cl.positional[0], cl, failed);
+  if (!x) return failed;
 
   const fs::path dir = x->run.output / x->run.name / ("seed" + std::to_string(x->run.seed));
   try {
@@ -157,22 +166,9 @@ int cmd_resume(const CommandLine& cl) {
     std::fprintf(stderr, "error: %s is not a run folder (no manifest.resolved.toml)\n", dir.c_str());
     return kExitUsage;
   }
-  std::unique_ptr<Experiment> x;
-  PluginLoader loader;
-  try {
-    Manifest m = load_manifest(manifest, cl.overrides);
-    auto first = as_paths(cl.plugin_paths);
-    first.insert(first.end(), m.plugin_paths.begin(), m.plugin_paths.end());
-    loader = load_plugins(first);
-    report_failures(loader);
-    x = build_experiment(std::move(m), loader);
-  } catch (const ManifestError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return kExitUsage;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return kExitFailure;
-  }
+  int failed = 0;
+  auto x = assemble(manifest, cl, failed);
+  if (!x) return failed;
   try {
     const auto checkpoint = latest_checkpoint(dir);
     std::int64_t from = 0;
