@@ -17,14 +17,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr int kCheckpointsKept = 2;
 
-void random_action(const Space& s, Rng& rng, std::span<float> out) {
-  if (s.is_discrete()) {
-    out[0] = static_cast<float>(rng.integer(s.n()));
-    return;
-  }
-  for (std::size_t i = 0; i < out.size(); ++i) out[i] = rng.uniform(s.low()[i], s.high()[i]);
-}
-
 std::string format_duration(double seconds) {
   if (!std::isfinite(seconds) || seconds < 0) return "?";
   const long s = static_cast<long>(seconds + 0.5);
@@ -90,7 +82,7 @@ void Trainer::reset_actor(std::size_t i) {
 void Trainer::act_and_store(std::size_t i) {
   auto& a = actors_[i];
   const auto& spec = x_.spec;
-  if (step_ <= x_.trainer.warmup_steps) random_action(spec.action, warmup_rng_, a.action);
+  if (step_ <= x_.trainer.warmup_steps) spec.action.sample(warmup_rng_, a.action);
   else x_.explorer->act(static_cast<int>(i), a.obs, a.action);
   StepResult r;
   try {

@@ -2,6 +2,7 @@
 #include "xplore/space.h"
 
 #include "xplore/env.h"
+#include "xplore/rng.h"
 
 #include <cmath>
 #include <sstream>
@@ -42,6 +43,14 @@ bool Space::contains(std::span<const float> x) const {
   for (std::size_t i = 0; i < x.size(); ++i)
     if (!(x[i] >= low_[i] && x[i] <= high_[i])) return false;  // NaN fails too
   return true;
+}
+
+void Space::sample(Rng& rng, std::span<float> x) const {
+  if (kind_ == Kind::discrete) {
+    x[0] = static_cast<float>(rng.integer(n_));
+    return;
+  }
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = rng.uniform(low_[i], high_[i]);
 }
 
 std::string Space::validate() const {

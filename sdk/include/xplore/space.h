@@ -8,6 +8,8 @@
 
 namespace xplore {
 
+class Rng;
+
 // A space is either a Box (a bounded float vector) or Discrete (n choices). A discrete
 // value travels as one float holding the index, so every buffer in Xplore is float.
 class Space {
@@ -35,6 +37,9 @@ class Space {
 
   // True when x has the right size and lies inside the bounds (an integer index < n).
   bool contains(std::span<const float> x) const;
+  // Writes a uniformly drawn value of this space into x (dim() floats): each Box
+  // dimension uniform in [low, high), a Discrete index uniform in [0, n).
+  void sample(Rng& rng, std::span<float> x) const;
   // Empty when the space is well formed, else what is wrong with it.
   std::string validate() const;
   // Human-readable form, e.g. "Box(3, [-1, 1])" or "Discrete(6)".

@@ -33,21 +33,11 @@ std::string test_name(const std::string& name, std::size_t index) {
   return s + "_" + std::to_string(index);
 }
 
-namespace {
-void random_in(const Space& s, Rng& rng, std::span<float> out) {
-  if (s.is_discrete()) {
-    out[0] = static_cast<float>(rng.integer(s.n()));
-    return;
-  }
-  for (std::size_t i = 0; i < out.size(); ++i) out[i] = rng.uniform(s.low()[i], s.high()[i]);
-}
-}  // namespace
-
 void fill_random_batch(const EnvSpec& spec, Rng& rng, Batch& batch) {
   for (std::size_t r = 0; r < batch.size(); ++r) {
-    random_in(spec.observation, rng, batch.obs(r));
-    random_in(spec.action, rng, batch.action(r));
-    random_in(spec.observation, rng, batch.next_obs(r));
+    spec.observation.sample(rng, batch.obs(r));
+    spec.action.sample(rng, batch.action(r));
+    spec.observation.sample(rng, batch.next_obs(r));
     batch.reward()[r] = rng.uniform(-1, 1);
     batch.terminated()[r] = rng.uniform() < 0.1f ? 1.0f : 0.0f;
   }

@@ -36,21 +36,13 @@ class EnvConformance : public ::testing::TestWithParam<EnvCase> {
     env.reset(seed, obs);
     trace.insert(trace.end(), obs.begin(), obs.end());
     for (int t = 0; t < steps; ++t) {
-      random_action(spec.action, actions, act);
+      spec.action.sample(actions, act);
       const StepResult r = env.step(act, obs);
       trace.insert(trace.end(), obs.begin(), obs.end());
       trace.push_back(r.reward);
       if (r.terminated || r.truncated) env.reset(std::nullopt, obs);
     }
     return trace;
-  }
-
-  static void random_action(const Space& s, Rng& rng, std::span<float> out) {
-    if (s.is_discrete()) {
-      out[0] = static_cast<float>(rng.integer(s.n()));
-      return;
-    }
-    for (std::size_t i = 0; i < out.size(); ++i) out[i] = rng.uniform(s.low()[i], s.high()[i]);
   }
 };
 
@@ -85,7 +77,7 @@ TEST_P(EnvConformance, step_observations_inside_space_and_rewards_finite) {
   Rng rng(7);
   env->reset(3, obs);
   for (int t = 0; t < 300; ++t) {
-    random_action(spec.action, rng, act);
+    spec.action.sample(rng, act);
     const StepResult r = env->step(act, obs);
     ASSERT_TRUE(std::isfinite(r.reward)) << "reward at step " << t << " is " << r.reward;
     ASSERT_TRUE(spec.observation.contains(obs)) << "observation at step " << t << " outside "
@@ -143,7 +135,7 @@ TEST_P(EnvConformance, truncates_at_the_limit) {
     int t = 0;
     StepResult r;
     do {
-      random_action(spec.action, rng, act);
+      spec.action.sample(rng, act);
       r = env->step(act, obs);
       ++t;
       ASSERT_LE(t, spec.max_episode_steps) << "episode ran past max_episode_steps";
@@ -167,7 +159,7 @@ TEST_P(EnvConformance, saved_state_continues_identically) {
   // step into the episode, then save mid-way
   const int before = std::max(1, spec.max_episode_steps / 3);
   for (int t = 0; t < before; ++t) {
-    random_action(spec.action, rng, act);
+    spec.action.sample(rng, act);
     const StepResult r = env->step(act, obs);
     if (r.terminated || r.truncated) env->reset(std::nullopt, obs);
   }
@@ -177,7 +169,7 @@ TEST_P(EnvConformance, saved_state_continues_identically) {
   auto continue_from = [&](Env& e, Rng actions) {
     std::vector<float> trace, o(spec.observation.dim()), a(spec.action.dim());
     for (int t = 0; t < spec.max_episode_steps + 5; ++t) {
-      random_action(spec.action, actions, a);
+      spec.action.sample(actions, a);
       const StepResult r = e.step(a, o);
       trace.insert(trace.end(), o.begin(), o.end());
       trace.push_back(r.reward);
@@ -200,7 +192,7 @@ TEST_P(EnvConformance, goal_reward_matches_step) {
   Rng rng(5);
   env->reset(9, obs);
   for (int t = 0; t < 20; ++t) {
-    random_action(spec.action, rng, act);
+    spec.action.sample(rng, act);
     const StepResult r = env->step(act, obs);
     const auto& g = *spec.goal;
     const float again = env->compute_reward(std::span<const float>(obs).subspan(g.achieved_offset, g.goal_dim),
