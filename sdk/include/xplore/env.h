@@ -8,6 +8,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "xplore/archive.h"
 #include "xplore/space.h"
@@ -31,6 +32,17 @@ struct EnvSpec {
   // deterministic dynamics); the conformance suite then skips the "another seed changes
   // the rollout" check.
   bool seed_sensitive = true;
+  // The observation's image shape, channels last (height, width, channels), for envs
+  // whose flat observation is an image (pixel games); empty for a plain vector. The
+  // product equals observation.dim(). Learners with convolutions read it.
+  std::vector<std::size_t> observation_shape;
+};
+
+// An RGB picture of an env's state: rows top to bottom, 3 bytes per pixel.
+struct Frame {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> rgb;  // width * height * 3 bytes
 };
 
 struct StepResult {
@@ -74,6 +86,16 @@ class Env {
   virtual void load_state(const ArchiveReader& in) {
     (void)in;
     throw EnvUsageError("load_state: this env does not save its state");
+  }
+
+  // Optional: draws the current state, about width x height pixels (an env may round the
+  // size to what it draws best, and says so in frame). Return false when unsupported.
+  // Needs no display: envs render offscreen.
+  virtual bool render(int width, int height, Frame& frame) {
+    (void)width;
+    (void)height;
+    (void)frame;
+    return false;
   }
 
   // Goal environments: the reward step would give for these goals.

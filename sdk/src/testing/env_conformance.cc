@@ -58,6 +58,12 @@ TEST_P(EnvConformance, spaces_well_formed) {
     EXPECT_LE(spec.goal->achieved_offset + spec.goal->goal_dim, spec.observation.dim());
     EXPECT_LE(spec.goal->desired_offset + spec.goal->goal_dim, spec.observation.dim());
   }
+  if (!spec.observation_shape.empty()) {
+    std::size_t product = 1;
+    for (std::size_t d : spec.observation_shape) product *= d;
+    EXPECT_EQ(spec.observation_shape.size(), 3u) << "an image shape is (height, width, channels)";
+    EXPECT_EQ(product, spec.observation.dim()) << "observation_shape does not multiply to the observation size";
+  }
 }
 
 TEST_P(EnvConformance, reset_observation_inside_space) {
@@ -182,6 +188,36 @@ TEST_P(EnvConformance, saved_state_continues_identically) {
   auto restored = make();
   restored->load_state(ArchiveReader::parse(bytes));
   EXPECT_EQ(continue_from(*restored, rng), original) << "a fresh env loaded from the saved state diverges";
+}
+
+// An env that renders gives a frame of the size it reports, twice the same for one state,
+// and rendering does not change what the env does next.
+TEST_P(EnvConformance, render_is_consistent_and_side_effect_free) {
+  auto env = make();
+  const auto& spec = env->spec();
+  std::vector<float> obs(spec.observation.dim()), act(spec.action.dim());
+  env->reset(3, obs);
+  Frame first, second;
+  if (!env->render(64, 48, first)) GTEST_SKIP() << "this env does not render";
+  ASSERT_GT(first.width, 0);
+  ASSERT_GT(first.height, 0);
+  ASSERT_EQ(first.rgb.size(), static_cast<std::size_t>(first.width) * first.height * 3) << "frame size";
+  ASSERT_TRUE(env->render(64, 48, second));
+  EXPECT_EQ(first.rgb, second.rgb) << "two renders of one state differ";
+  auto plain = make();
+  plain->reset(3, obs);
+  Rng a(8), b(8);
+  std::vector<float> obs_plain(obs.size());
+  for (int t = 0; t < 10; ++t) {
+    spec.action.sample(a, act);
+    const StepResult r1 = env->step(act, obs);
+    env->render(64, 48, first);
+    spec.action.sample(b, act);
+    const StepResult r2 = plain->step(act, obs_plain);
+    ASSERT_EQ(obs, obs_plain) << "rendering changed the observation at step " << t;
+    ASSERT_EQ(r1.reward, r2.reward) << "rendering changed the reward at step " << t;
+    if (r1.terminated || r1.truncated) break;
+  }
 }
 
 TEST_P(EnvConformance, goal_reward_matches_step) {
