@@ -2,15 +2,19 @@
 add_library(xplore_kernel STATIC
   src/check.cc
   src/components.cc
+  src/deflate.cc
   src/experiment.cc
+  src/image_files.cc
   src/loader.cc
   src/manifest.cc
   src/plot.cc
+  src/render.cc
   src/run_reader.cc
   src/run_store.cc
   src/suggest.cc
   src/tensorboard.cc
   src/trainer.cc
+  src/video_writer.cc
 )
 target_include_directories(xplore_kernel PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_definitions(xplore_kernel PUBLIC BOOST_DLL_USE_STD_FS)

@@ -11,12 +11,14 @@
 
 #include "check.h"
 #include "plot.h"
+#include "render.h"
 #include "run_reader.h"
 #include "experiment.h"
 #include "loader.h"
 #include "manifest.h"
 #include "run_store.h"
 #include "trainer.h"
+#include "video_writer.h"
 #include "xplore/version.h"
 
 namespace fs = std::filesystem;
@@ -40,6 +42,12 @@ commands:
                           points), a panel per task, a colour per method; FIG.csv beside
   table RUN_DIRS... [--y eval_return] [--milestones 50,100,200,300]
                           episodes until the mean over seeds reaches each milestone
+  render RUN_DIR|CHECKPOINT -o OUT.mp4|OUT.gif|OUT.png [--policy learner] [--episodes 1]
+         [--steps N] [--size 480x360] [--fps 20] [--every 1] [--frames 8]
+                          play a run's evaluation episodes (newest checkpoint of RUN_DIR,
+                          the same seeds as its evaluation) and draw them offscreen: an
+                          H.264 video (needs ffmpeg), a GIF, or a PNG strip of --frames
+                          frames; --policy also takes an explorer's policy (qx) or random
   plugins                 list every plugin and component with its parameters
   check ID_OR_PLUGIN_FILE [GTEST_FLAGS]
                           run the conformance suites on one component or on every
@@ -70,7 +78,9 @@ CommandLine parse(int argc, char** argv) {
     else if (a.rfind("--set=", 0) == 0) cl.overrides.push_back(a.substr(6));
     else if (a == "--plugin-path") cl.plugin_paths.push_back(value("--plugin-path"));
     else if (a == "--force") cl.force = true;
-    else if (a == "-o" || a == "--x" || a == "--y" || a == "--smooth" || a == "--milestones") cl.options[a] = value(a.c_str());
+    else if (a == "-o" || a == "--x" || a == "--y" || a == "--smooth" || a == "--milestones" || a == "--policy" ||
+             a == "--episodes" || a == "--steps" || a == "--size" || a == "--fps" || a == "--every" || a == "--frames")
+      cl.options[a] = value(a.c_str());
     else if (a == "-h" || a == "--help") cl.command = "help";
     else if (a.rfind("--gtest", 0) == 0) cl.passthrough.push_back(a);
     else if (a.rfind("--", 0) == 0) throw std::invalid_argument("unknown option " + a);
@@ -190,6 +200,90 @@ int cmd_resume(const CommandLine& cl) {
     print_summary(trainer->run(), dir);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "\nerror: %s\n", e.what());
+    return kExitFailure;
+  }
+  return 0;
+}
+
+// An integer option, or its default; throws std::invalid_argument naming the option.
+int int_option(const CommandLine& cl, const std::string& flag, int fallback) {
+  const auto it = cl.options.find(flag);
+  if (it == cl.options.end()) return fallback;
+  std::size_t used = 0;
+  int v = 0;
+  try {
+    v = std::stoi(it->second, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != it->second.size()) throw std::invalid_argument(flag + " expects an integer, got '" + it->second + "'");
+  return v;
+}
+
+// Renders a run's policy; RUN_DIR uses its newest readable checkpoint.
+int cmd_render(const CommandLine& cl) {
+  const char* usage = "usage: xplore render RUN_DIR|CHECKPOINT -o OUT.mp4|OUT.gif|OUT.png [--policy NAME] "
+                      "[--episodes N] [--steps N] [--size WxH] [--fps N] [--every N] [--frames N]\n";
+  if (cl.positional.size() != 1 || !cl.options.count("-o")) {
+    std::fprintf(stderr, "%s", usage);
+    return kExitUsage;
+  }
+  RenderOptions o;
+  std::optional<fs::path> checkpoint;
+  fs::path dir = cl.positional[0];
+  try {
+    o.output = cl.options.at("-o");
+    VideoWriter::format_of(o.output);
+    if (cl.options.count("--policy")) o.policy = cl.options.at("--policy");
+    o.episodes = int_option(cl, "--episodes", o.episodes);
+    o.max_steps = int_option(cl, "--steps", o.max_steps);
+    o.fps = int_option(cl, "--fps", o.fps);
+    o.every = int_option(cl, "--every", o.every);
+    o.strip_frames = int_option(cl, "--frames", o.strip_frames);
+    if (cl.options.count("--size")) {
+      const std::string size = cl.options.at("--size");
+      const auto x = size.find('x');
+      int w = 0, h = 0;
+      if (x == std::string::npos || std::sscanf(size.c_str(), "%dx%d", &w, &h) != 2 || w < 16 || h < 16 || w > 4096 || h > 4096)
+        throw std::invalid_argument("--size expects WIDTHxHEIGHT between 16 and 4096, got '" + size + "'");
+      o.width = w;
+      o.height = h;
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n%s", e.what(), usage);
+    return kExitUsage;
+  }
+  if (fs::is_regular_file(dir)) {
+    checkpoint = dir;
+    dir = dir.parent_path().parent_path();  // RUN_DIR/checkpoints/step-N.ckpt
+  }
+  const fs::path manifest = dir / "manifest.resolved.toml";
+  if (!fs::exists(manifest)) {
+    std::fprintf(stderr, "error: %s is not a run folder or a checkpoint in one (no manifest.resolved.toml)\n",
+                 cl.positional[0].c_str());
+    return kExitUsage;
+  }
+  if (!checkpoint) checkpoint = latest_checkpoint(dir);
+  if (!checkpoint && o.policy != "random") {
+    std::fprintf(stderr, "error: %s has no checkpoint yet (trainer.checkpoint_every); --policy random renders without one\n",
+                 dir.c_str());
+    return kExitFailure;
+  }
+  int failed = 0;
+  auto x = assemble(manifest, cl, failed);
+  if (!x) return failed;
+  try {
+    const RenderSummary s = render_episodes(*x, checkpoint, o);
+    std::printf("render %s, policy %s%s%s: %d frames of %dx%d -> %s (%.1f KiB)\n", x->manifest.env.id.c_str(),
+                o.policy.c_str(), checkpoint ? " from " : "", checkpoint ? checkpoint->filename().c_str() : "", s.frames,
+                s.width, s.height, o.output.c_str(), static_cast<double>(s.bytes) / 1024);
+    for (std::size_t e = 0; e < s.returns.size(); ++e) {
+      std::printf("  episode %zu  return %.1f", e, s.returns[e]);
+      if (!std::isnan(s.success[e])) std::printf("  success %.0f", s.success[e]);
+      std::printf("\n");
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
     return kExitFailure;
   }
   return 0;
@@ -325,6 +419,7 @@ int main(int argc, char** argv) {
   if (cl.command == "plot") return cmd_plot(cl);
   if (cl.command == "table") return cmd_table(cl);
   if (cl.command == "check") return cmd_check(cl);
+  if (cl.command == "render") return cmd_render(cl);
   if (cl.command == "version") {
     std::printf("xplore %s (SDK %s, ABI %u, %s)\n", kSdkVersion, kSdkVersion, kAbiVersion, kToolchainTag);
     return 0;

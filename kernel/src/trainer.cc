@@ -323,7 +323,9 @@ TrainSummary Trainer::run() {
     }
 
     if (step_ % tr.eval_every == 0 || step_ == tr.total_steps) evaluate_and_record();
-    if (tr.checkpoint_every > 0 && step_ >= next_checkpoint_ && step_ < tr.total_steps && can_checkpoint_now()) {
+    // the last step is always checkpointed, so the final policy can be rendered or reloaded
+    const bool due = step_ >= next_checkpoint_ || step_ == tr.total_steps;
+    if (tr.checkpoint_every > 0 && due && can_checkpoint_now()) {
       write_checkpoint();
       next_checkpoint_ = step_ + tr.checkpoint_every;
     }

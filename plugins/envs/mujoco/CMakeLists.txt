@@ -22,6 +22,8 @@ xplore_add_plugin(mujoco SOURCES
   sim.cc
   half_cheetah.cc
   fetch.cc
+  offscreen_gl.cc
+  scene_renderer.cc
   LIBRARIES mujoco::mujoco ${CMAKE_DL_LIBS})
 
 # the MJCF models live beside the plugin, in the build tree as in the install tree

@@ -212,6 +212,26 @@ void Fetch::load_state(const ArchiveReader& in) {
   goal_ = goal;
 }
 
+bool Fetch::render(int width, int height, Frame& frame) {
+  if (!renderer_) {
+    CameraView view;
+    view.lookat[0] = 1.25;
+    view.lookat[1] = 0.75;
+    view.lookat[2] = 0.45;
+    view.distance = 1.3;
+    view.azimuth = 150;
+    view.elevation = -25;
+    renderer_ = std::make_unique<SceneRenderer>(sim_.model(), view);
+  }
+  Marker goal;  // green: the object itself is red
+  std::copy(goal_.begin(), goal_.end(), goal.pos);
+  goal.rgba[0] = 0.1f;
+  goal.rgba[1] = 0.9f;
+  goal.rgba[2] = 0.2f;
+  renderer_->render(sim_.data(), width, height, std::span<const Marker>(&goal, 1), frame);
+  return true;
+}
+
 float Fetch::compute_reward(std::span<const float> achieved, std::span<const float> desired) const {
   episode_.check_size("achieved goal", achieved.size(), kGoalDim);
   episode_.check_size("desired goal", desired.size(), kGoalDim);

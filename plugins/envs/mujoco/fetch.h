@@ -4,11 +4,13 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
 
 #include "episode.h"
+#include "scene_renderer.h"
 #include "sim.h"
 #include "xplore/env.h"
 #include "xplore/params.h"
@@ -71,6 +73,8 @@ class Fetch : public Env {
   bool save_state(ArchiveWriter& out) const override;
   // Restores what save_state wrote, all or nothing; the next step continues bit for bit.
   void load_state(const ArchiveReader& in) override;
+  // Draws the scene offscreen (EGL): the table from the front left, the goal as a green sphere.
+  bool render(int width, int height, Frame& frame) override;
   float compute_reward(std::span<const float> achieved, std::span<const float> desired) const override;
 
   // The goal of the running episode.
@@ -90,6 +94,7 @@ class Fetch : public Env {
   double dt_ = 0.04;
   Rng rng_{0};
   EpisodeGuard episode_;
+  std::unique_ptr<SceneRenderer> renderer_;  // made at the first render
   Vec3 goal_{};
   // addresses in the model, looked up once
   int grip_site_ = 0, object_site_ = 0, mocap_ = 0;

@@ -117,6 +117,20 @@ void HalfCheetah::load_state(const ArchiveReader& in) {
   rng_ = rng;
 }
 
+bool HalfCheetah::render(int width, int height, Frame& frame) {
+  if (!renderer_) {
+    CameraView view;
+    view.track_body = sim_.id(mjOBJ_BODY, "torso");
+    view.lookat[2] = 0.4;
+    view.distance = 4.0;
+    view.azimuth = 90;
+    view.elevation = -15;
+    renderer_ = std::make_unique<SceneRenderer>(sim_.model(), view);
+  }
+  renderer_->render(sim_.data(), width, height, {}, frame);
+  return true;
+}
+
 double HalfCheetah::reward(double x_before, double x_after, std::span<const float> action) const {
   switch (config_.task) {
     case CheetahTask::run: return run_reward(x_before, x_after, dt_, action);

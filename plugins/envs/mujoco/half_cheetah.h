@@ -4,11 +4,13 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
 
 #include "episode.h"
+#include "scene_renderer.h"
 #include "sim.h"
 #include "xplore/env.h"
 #include "xplore/params.h"
@@ -51,6 +53,8 @@ class HalfCheetah : public Env {
   bool save_state(ArchiveWriter& out) const override;
   // Restores what save_state wrote, all or nothing; the next step continues bit for bit.
   void load_state(const ArchiveReader& in) override;
+  // Draws the scene offscreen (EGL): a camera that follows the torso from the side.
+  bool render(int width, int height, Frame& frame) override;
 
   // The reward this task gives for a torso x after a step (run uses x_before and the action too).
   double reward(double x_before, double x_after, std::span<const float> action) const;
@@ -72,6 +76,7 @@ class HalfCheetah : public Env {
   double dt_ = 0.05;
   Rng rng_{0};
   EpisodeGuard episode_;
+  std::unique_ptr<SceneRenderer> renderer_;  // made at the first render
 };
 
 }  // namespace xplore::mujoco

@@ -15,9 +15,16 @@
     <motor ctrllimited="true" ctrlrange="-1 1"/>
   </default>
 
+  <!-- looks only: a checkered floor and a sky, so a video shows the cheetah's progress -->
+  <asset>
+    <texture name="sky" type="skybox" builtin="gradient" rgb1="0.4 0.6 0.8" rgb2="0 0 0" width="64" height="64"/>
+    <texture name="checker" type="2d" builtin="checker" rgb1="0.3 0.35 0.4" rgb2="0.2 0.25 0.3" width="64" height="64"/>
+    <material name="floor" texture="checker" texrepeat="40 40" reflectance="0.1"/>
+  </asset>
+
   <worldbody>
     <light directional="true" pos="0 0 3" dir="0 0 -1"/>
-    <geom name="floor" type="plane" size="40 40 40" conaffinity="1" rgba="0.8 0.9 0.8 1"/>
+    <geom name="floor" type="plane" size="40 40 40" conaffinity="1" material="floor"/>
 
     <body name="torso" pos="0 0 0.7">
       <!-- the planar root: free of armature, damping, stiffness and limits -->

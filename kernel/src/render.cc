@@ -1,0 +1,94 @@
+// Rendering a run's policy: restore from a checkpoint, play evaluation episodes, draw
+// every n-th step into a VideoWriter.
+#include "render.h"
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <iterator>
+#include <stdexcept>
+
+#include "video_writer.h"
+#include "xplore/archive.h"
+
+namespace fs = std::filesystem;
+
+namespace xplore::kernel {
+namespace {
+
+using Policy = std::function<void(std::span<const float>, std::span<float>)>;
+
+Policy choose_policy(Experiment& x, const std::string& name, Rng& random) {
+  if (name == "learner")
+    return [&x](std::span<const float> obs, std::span<float> a) { x.learner->act(obs, ActMode::greedy, a); };
+  if (name == "random")
+    return [&x, &random](std::span<const float>, std::span<float> a) { x.spec.action.sample(random, a); };
+  const auto names = x.explorer->eval_policies();
+  std::string known = "learner, random";
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    if (names[k] == name)
+      return [&x, k](std::span<const float> obs, std::span<float> a) { x.explorer->eval_act(static_cast<int>(k), obs, a); };
+    known += ", " + names[k];
+  }
+  throw std::invalid_argument("unknown policy '" + name + "' (this run has: " + known + ")");
+}
+
+void restore(Experiment& x, const fs::path& checkpoint) {
+  std::ifstream in(checkpoint, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read checkpoint " + checkpoint.string());
+  const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  try {
+    const auto archive = ArchiveReader::parse(bytes);
+    x.learner->load(archive.scope("learner"));
+    x.explorer->load(archive.scope("explorer"));
+  } catch (const ArchiveError& e) {
+    throw ArchiveError(checkpoint.string() + ": " + e.what());
+  }
+}
+
+}  // namespace
+
+RenderSummary render_episodes(Experiment& x, const std::optional<fs::path>& checkpoint, const RenderOptions& o) {
+  if (o.episodes < 1 || o.every < 1 || o.max_steps < 0)
+    throw std::invalid_argument("--episodes and --every must be at least 1, --steps at least 0");
+  VideoWriter video(o.output, o.fps, o.strip_frames);
+  if (checkpoint) restore(x, *checkpoint);
+  Rng random = x.root.derive("render");
+  const Policy policy = choose_policy(x, o.policy, random);
+  Env& env = *x.eval_env;
+  const auto& spec = x.spec;
+  std::vector<float> obs(spec.observation.dim()), action(spec.action.dim());
+  const int limit = o.max_steps > 0 ? std::min(o.max_steps, spec.max_episode_steps) : spec.max_episode_steps;
+  const Rng seeds = x.root.derive("eval");  // the trainer's evaluation episodes
+  RenderSummary s;
+  Frame frame;
+  auto draw = [&] {
+    if (!env.render(o.width, o.height, frame))
+      throw std::runtime_error("env " + x.manifest.env.id + " does not render");
+    video.add(frame);
+  };
+  for (int e = 0; e < o.episodes; ++e) {
+    Rng episode_seed = seeds.derive(static_cast<std::uint64_t>(e));
+    env.reset(episode_seed.next_u64(), obs);
+    draw();
+    double ret = 0;
+    float success = std::nanf("");
+    for (int t = 0; t < limit; ++t) {
+      policy(obs, action);
+      const StepResult r = env.step(action, obs);
+      ret += r.reward;
+      if (!std::isnan(r.is_success)) success = r.is_success;
+      if ((t + 1) % o.every == 0) draw();
+      if (r.terminated || r.truncated) break;
+    }
+    s.returns.push_back(ret);
+    s.success.push_back(success);
+  }
+  s.frames = video.frames();
+  s.width = frame.width;
+  s.height = frame.height;
+  s.bytes = video.finish();
+  return s;
+}
+
+}  // namespace xplore::kernel

@@ -1,0 +1,40 @@
+// `xplore render`: a trained policy's evaluation episodes drawn by the env, offscreen,
+// into a video file.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "experiment.h"
+
+namespace xplore::kernel {
+
+struct RenderOptions {
+  std::filesystem::path output;  // .mp4, .gif or .png (a strip)
+  std::string policy = "learner";  // "learner", an explorer's evaluation policy, or "random"
+  int episodes = 1;
+  int max_steps = 0;  // per episode; 0: the env's episode length
+  int width = 480, height = 360;
+  int fps = 20;
+  int every = 1;          // draw every n-th step
+  int strip_frames = 8;   // frames in a .png strip
+};
+
+struct RenderSummary {
+  int frames = 0, width = 0, height = 0;
+  std::uintmax_t bytes = 0;
+  std::vector<double> returns;  // one per episode
+  std::vector<float> success;   // one per episode (NaN where the env reports none)
+};
+
+// Restores the learner and the explorer from `checkpoint` (when given) and plays
+// evaluation episodes 0 .. episodes-1 on the experiment's evaluation env, with the same
+// episode seeds as the trainer's evaluation, drawing each step. Throws when the env does
+// not render or the policy is unknown (the message lists the policies there are).
+RenderSummary render_episodes(Experiment& x, const std::optional<std::filesystem::path>& checkpoint,
+                              const RenderOptions& options);
+
+}  // namespace xplore::kernel

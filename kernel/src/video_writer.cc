@@ -1,0 +1,110 @@
+// Video output: GIF and PNG strips are encoded here; MP4 frames are piped as raw RGB to
+// `ffmpeg -c:v libx264 -pix_fmt yuv420p`, the form every player reads.
+#include "video_writer.h"
+
+#include <sys/wait.h>
+
+#include <fstream>
+#include <stdexcept>
+
+#include "image_files.h"
+
+namespace fs = std::filesystem;
+
+namespace xplore::kernel {
+namespace {
+
+std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) {
+    if (c == '\'') out += "'\\''";
+    else out += c;
+  }
+  return out + "'";
+}
+
+void write_bytes(const fs::path& file, const std::vector<std::uint8_t>& bytes) {
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  out.close();
+  if (!out) throw std::runtime_error("cannot write " + file.string());
+}
+
+}  // namespace
+
+VideoWriter::Format VideoWriter::format_of(const fs::path& file) {
+  const std::string ext = file.extension().string();
+  if (ext == ".mp4") return Format::mp4;
+  if (ext == ".gif") return Format::gif;
+  if (ext == ".png") return Format::png_strip;
+  throw std::invalid_argument(file.string() + ": unknown video format '" + ext + "' (expected .mp4, .gif or .png)");
+}
+
+VideoWriter::VideoWriter(fs::path file, int fps, int strip_frames)
+    : file_(std::move(file)), format_(format_of(file_)), fps_(fps), strip_frames_(strip_frames) {
+  if (fps_ < 1 || fps_ > 240) throw std::invalid_argument("fps must be in [1, 240], got " + std::to_string(fps_));
+  partial_ = file_;
+  partial_ += ".partial" + file_.extension().string();
+  if (format_ == Format::mp4 && std::system("command -v ffmpeg >/dev/null 2>&1") != 0)
+    throw std::runtime_error("writing " + file_.string() + " needs ffmpeg on PATH (Debian: ffmpeg); .gif and .png need nothing");
+  if (file_.has_parent_path()) fs::create_directories(file_.parent_path());
+}
+
+VideoWriter::~VideoWriter() {
+  if (encoder_) {
+    pclose(encoder_);
+    std::error_code ec;
+    fs::remove(partial_, ec);
+  }
+}
+
+void VideoWriter::start_encoder(const Frame& first) {
+  const std::string cmd = "ffmpeg -y -loglevel error -f rawvideo -pix_fmt rgb24 -s " + std::to_string(first.width) + "x" +
+                          std::to_string(first.height) + " -r " + std::to_string(fps_) +
+                          " -i - -an -c:v libx264 -pix_fmt yuv420p -movflags +faststart -f mp4 " +
+                          shell_quote(partial_.string());
+  encoder_ = popen(cmd.c_str(), "w");
+  if (!encoder_) throw std::runtime_error("cannot start ffmpeg for " + file_.string());
+}
+
+void VideoWriter::add(const Frame& frame) {
+  if (count_ == 0) {
+    width_ = frame.width;
+    height_ = frame.height;
+    if (format_ == Format::mp4) start_encoder(frame);
+  } else if (frame.width != width_ || frame.height != height_) {
+    throw std::invalid_argument("frame " + std::to_string(count_) + " is " + std::to_string(frame.width) + "x" +
+                                std::to_string(frame.height) + ", the first was " + std::to_string(width_) + "x" +
+                                std::to_string(height_));
+  }
+  if (format_ == Format::mp4) {
+    if (std::fwrite(frame.rgb.data(), 1, frame.rgb.size(), encoder_) != frame.rgb.size())
+      throw std::runtime_error("ffmpeg stopped taking frames for " + file_.string());
+  } else {
+    kept_.push_back(frame);
+  }
+  ++count_;
+}
+
+std::uintmax_t VideoWriter::finish() {
+  if (count_ == 0) throw std::runtime_error("no frames to write to " + file_.string());
+  switch (format_) {
+    case Format::mp4: {
+      const int status = pclose(encoder_);
+      encoder_ = nullptr;
+      if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+        std::error_code ec;
+        fs::remove(partial_, ec);
+        throw std::runtime_error("ffmpeg failed to encode " + file_.string() + " (exit status " +
+                                 std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")");
+      }
+      break;
+    }
+    case Format::gif: write_bytes(partial_, encode_gif(kept_, std::max(2, (100 + fps_ / 2) / fps_))); break;
+    case Format::png_strip: write_bytes(partial_, encode_png(tile_strip(kept_, strip_frames_))); break;
+  }
+  fs::rename(partial_, file_);
+  return fs::file_size(file_);
+}
+
+}  // namespace xplore::kernel
