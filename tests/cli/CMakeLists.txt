@@ -8,3 +8,9 @@ target_compile_definitions(cli_test PRIVATE
   XPLORE_CLI_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 add_dependencies(cli_test xplore classic td3_cem epsilon_greedy)
 gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)
+
+# a run whose checkpoints will not fit on the disk is refused at start (issue 5)
+add_test(NAME cli.disk_too_small_for_checkpoints_is_refused_at_start
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/disk_space.sh $<TARGET_FILE:xplore> ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny.toml
+          ${CMAKE_CURRENT_BINARY_DIR}/disk_space)
+set_tests_properties(cli.disk_too_small_for_checkpoints_is_refused_at_start PROPERTIES LABELS cli TIMEOUT 120 SKIP_RETURN_CODE 77)
