@@ -1,0 +1,173 @@
+// GameEnv: the Env protocol around a MinAtar game (sticky actions, episodes, drawing, state).
+#include "game_env.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace xplore::minatar {
+
+ParamSchema env_schema(bool ramping) {
+  ParamSchema s;
+  s.add_real("sticky_action_prob", 0.1,
+             "probability that the previous action is repeated in place of the chosen one (MinAtar's 0.1)")
+      .range(0.0, 1.0);
+  s.add_int("max_episode_steps", 10000, "steps after which the episode is truncated (MinAtar itself has no limit)")
+      .at_least(1);
+  if (ramping) {
+    s.add_bool("difficulty_ramping", true, "the game speeds up as it goes on, as in MinAtar");
+  }
+  return s;
+}
+
+EnvConfig env_config_from(const Params& p) {
+  EnvConfig c;
+  c.sticky_action_prob = p.get_real("sticky_action_prob");
+  c.max_episode_steps = static_cast<int>(p.get_int("max_episode_steps"));
+  if (p.has("difficulty_ramping")) c.difficulty_ramping = p.get_bool("difficulty_ramping");
+  return c;
+}
+
+GameEnv::GameEnv(std::string id, std::unique_ptr<Game> game, EnvConfig config)
+    : id_(std::move(id)), game_(std::move(game)), config_(config), grid_(game_->channels()) {
+  if (!(config_.sticky_action_prob >= 0.0 && config_.sticky_action_prob <= 1.0)) {
+    throw ParamError("sticky_action_prob", "sticky_action_prob must lie in [0, 1], found " +
+                                               std::to_string(config_.sticky_action_prob));
+  }
+  if (config_.max_episode_steps < 1) {
+    throw ParamError("max_episode_steps",
+                     "max_episode_steps must be at least 1, found " + std::to_string(config_.max_episode_steps));
+  }
+  const auto channels = static_cast<std::size_t>(game_->channels());
+  spec_.observation = Space::box(kSize * kSize * channels, 0.0f, 1.0f);
+  spec_.action = Space::discrete(kNumActions);
+  spec_.max_episode_steps = config_.max_episode_steps;
+  spec_.observation_shape = {kSize, kSize, channels};
+}
+
+void GameEnv::check_observation(std::span<float> observation) const {
+  if (observation.size() != spec_.observation.dim()) {
+    throw EnvUsageError(id_ + ": observation buffer has the wrong size; expected " +
+                        std::to_string(spec_.observation.dim()) + " float(s), found " +
+                        std::to_string(observation.size()));
+  }
+}
+
+void GameEnv::reset(std::optional<std::uint64_t> seed, std::span<float> observation) {
+  check_observation(observation);
+  // Gymnasium's rule: an explicit seed restarts the stream, none continues it
+  if (seed) rng_ = Rng(*seed);
+  last_action_ = noop;
+  game_->reset(rng_);
+  running_ = true;
+  ever_started_ = true;
+  steps_ = 0;
+  write_observation(observation);
+}
+
+StepResult GameEnv::step(std::span<const float> action, std::span<float> observation) {
+  if (!running_) {
+    throw EnvUsageError(id_ + ": step() called " +
+                        (ever_started_ ? std::string("after the episode ended; call reset() first")
+                                       : std::string("before reset()")));
+  }
+  if (action.size() != 1) {
+    throw EnvUsageError(id_ + ": action has the wrong size; expected 1 float(s), found " +
+                        std::to_string(action.size()));
+  }
+  check_observation(observation);
+  if (!spec_.action.contains(action)) {
+    throw EnvUsageError(id_ + ": action must be an integer in [0, 5] (Discrete(6)), found " +
+                        std::to_string(action[0]));
+  }
+  auto chosen = static_cast<Action>(static_cast<int>(action[0]));
+  // sticky actions: one draw every step, as MinAtar draws one whatever the probability
+  if (rng_.uniform() < config_.sticky_action_prob) chosen = last_action_;
+  last_action_ = chosen;
+
+  const Outcome o = game_->step(chosen, rng_);
+  ++steps_;
+  StepResult r;
+  r.reward = static_cast<float>(o.reward);
+  r.terminated = o.terminal;
+  r.truncated = steps_ >= config_.max_episode_steps;
+  if (r.terminated || r.truncated) running_ = false;
+  write_observation(observation);
+  return r;
+}
+
+void GameEnv::write_observation(std::span<float> observation) {
+  grid_.clear();
+  game_->draw(grid_);
+  grid_.write(observation);
+}
+
+bool GameEnv::save_state(ArchiveWriter& out) const {
+  out.put_string("id", id_);
+  out.put_rng("rng", rng_);
+  const std::uint64_t episode[5] = {running_, ever_started_, static_cast<std::uint64_t>(steps_),
+                                    static_cast<std::uint64_t>(last_action_),
+                                    static_cast<std::uint64_t>(game_->channels())};
+  out.put_u64s("episode", episode);
+  StateWriter w;
+  game_->save(w);
+  out.put_u64("game_words", w.words().size());
+  out.put_u64s("game", w.words());
+  return true;
+}
+
+void GameEnv::load_state(const ArchiveReader& in) {
+  const std::string saved_id = in.get_string("id");
+  if (saved_id != id_) throw ArchiveError(id_ + ": the saved state is a state of " + saved_id + ", not of this env");
+  std::uint64_t episode[5];
+  in.get_u64s("episode", episode);
+  if (episode[4] != static_cast<std::uint64_t>(game_->channels()) || episode[3] >= kNumActions) {
+    throw ArchiveError(id_ + ": the saved state is not a state of this game");
+  }
+  std::vector<std::uint64_t> words(in.get_u64("game_words"));
+  in.get_u64s("game", words);
+  StateReader reader(std::move(words));
+  game_->load(reader);
+  if (!reader.done()) throw ArchiveError(id_ + ": saved game state is longer than expected");
+  in.get_rng("rng", rng_);
+  running_ = episode[0] != 0;
+  ever_started_ = episode[1] != 0;
+  steps_ = static_cast<int>(episode[2]);
+  last_action_ = static_cast<Action>(episode[3]);
+}
+
+bool GameEnv::render(int width, int height, Frame& frame) {
+  // square cells, rounded to the nearest size that fits the smaller side
+  const int side = std::max(1, std::min(width, height));
+  const int cell = std::max(1, static_cast<int>(std::lround(side / static_cast<double>(kSize))));
+  frame.width = frame.height = cell * kSize;
+  frame.rgb.assign(static_cast<std::size_t>(frame.width) * frame.height * 3, 0);
+
+  // a dark background, with thin grid lines once cells are big enough to show them
+  static constexpr std::array<std::uint8_t, 3> kBackground = {14, 14, 22};
+  static constexpr std::array<std::uint8_t, 3> kGridLine = {30, 30, 42};
+  const bool lines = cell >= 4;
+  Grid grid(game_->channels());
+  game_->draw(grid);
+  const auto layers = game_->layers();
+  for (int row = 0; row < kSize; ++row) {
+    for (int col = 0; col < kSize; ++col) {
+      const std::array<std::uint8_t, 3>* colour = &kBackground;
+      for (const Layer& l : layers) {
+        if (grid.at(row, col, l.channel)) colour = &l.rgb;
+      }
+      for (int y = 0; y < cell; ++y) {
+        for (int x = 0; x < cell; ++x) {
+          const bool edge = lines && (x == cell - 1 || y == cell - 1);
+          const std::array<std::uint8_t, 3>& c = edge ? kGridLine : *colour;
+          std::uint8_t* px = &frame.rgb[(static_cast<std::size_t>(row * cell + y) * frame.width + col * cell + x) * 3];
+          px[0] = c[0];
+          px[1] = c[1];
+          px[2] = c[2];
+        }
+      }
+    }
+  }
+  return true;
+}
+
+}  // namespace xplore::minatar
