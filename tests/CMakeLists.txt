@@ -19,7 +19,7 @@ foreach(src ${unit_sources})
   target_link_libraries(${name} PRIVATE xplore_sdk GTest::gtest GTest::gtest_main Eigen3::Eigen)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/plugins ${PROJECT_SOURCE_DIR}/tests)
   # a test of a first-party plugin compiles that plugin's component sources in
-  foreach(plugin envs/classic envs/mujoco learners/td3_cem learners/ddqn explorers/epsilon_greedy explorers/rnd explorers/dora explorers/qxplore)
+  foreach(plugin envs/classic envs/minatar envs/mujoco learners/td3_cem learners/ddqn explorers/epsilon_greedy explorers/rnd explorers/dora explorers/qxplore)
     get_filename_component(plugin_name ${plugin} NAME)
     if(name MATCHES "^${plugin_name}" OR (plugin_name STREQUAL "classic" AND name MATCHES "^classic_"))
       file(GLOB plugin_sources ${PROJECT_SOURCE_DIR}/plugins/${plugin}/*.cc)
