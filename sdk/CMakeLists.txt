@@ -12,6 +12,7 @@ add_library(xplore_sdk SHARED
   src/stats.cc
   src/bonus/rnd.cc
   src/nn/cem.cc
+  src/nn/conv.cc
   src/nn/mlp.cc
   src/nn/optim.cc
 )
