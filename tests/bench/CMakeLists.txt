@@ -16,3 +16,7 @@ endif()
 # checkpoint size and write time for a full 1M-transition stream
 add_executable(checkpoint_bench checkpoint_bench.cc)
 target_link_libraries(checkpoint_bench PRIVATE xplore_kernel benchmark::benchmark)
+
+# FLOP/s of the SDK's convolution and of MinAtar's Q-network, against the measured FMA peak
+add_executable(conv_bench conv_bench.cc)
+target_link_libraries(conv_bench PRIVATE xplore::sdk benchmark::benchmark)

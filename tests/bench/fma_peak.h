@@ -1,0 +1,155 @@
+// The single-core FMA peak of this machine, measured, for benchmarks that report FLOP/s
+// and the fraction of the peak they reach. Header-only; include it from any *_bench.cc.
+//
+// The peak is what one thread gets from independent chains of fused multiply-adds on the
+// widest vectors the build targets (-march=native: AVX-512 where the CPU has it, else
+// AVX2+FMA, else scalar fma), in FLOP per CPU second (an FMA is 2 FLOP). report_flops
+// divides a benchmark's FLOP by the CPU time of its loop too, so the figures compare like
+// for like on a machine that other work shares.
+#pragma once
+
+#include <benchmark/benchmark.h>
+#include <immintrin.h>
+#include <time.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+namespace xplore::bench {
+
+struct FmaPeak {
+  double flops_per_s = 0;  // FLOP per CPU second on one thread
+  int lanes = 1;           // floats per vector FMA
+  const char* isa = "";    // "avx512", "avx2" or "scalar"
+};
+
+namespace detail {
+
+inline double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// 16 independent chains: more than latency (4 cycles) x FMA pipes (2) on current cores,
+// and within the 32 (AVX-512) or 16 (AVX2) vector registers
+constexpr int kChains = 16;
+
+#if defined(__AVX512F__)
+constexpr int kLanes = 16;
+constexpr const char* kIsa = "avx512";
+using Vec = __m512;
+inline Vec vset(float x) { return _mm512_set1_ps(x); }
+inline Vec vfma(Vec a, Vec b, Vec c) { return _mm512_fmadd_ps(a, b, c); }
+inline Vec vadd(Vec a, Vec b) { return _mm512_add_ps(a, b); }
+inline float vsum(Vec a) {  // not _mm512_reduce_add_ps: GCC 12 warns inside it
+  alignas(64) float v[16];
+  _mm512_store_ps(v, a);
+  float s = 0;
+  for (float x : v) s += x;
+  return s;
+}
+#elif defined(__FMA__) && defined(__AVX__)
+constexpr int kLanes = 8;
+constexpr const char* kIsa = "avx2";
+using Vec = __m256;
+inline Vec vset(float x) { return _mm256_set1_ps(x); }
+inline Vec vfma(Vec a, Vec b, Vec c) { return _mm256_fmadd_ps(a, b, c); }
+inline Vec vadd(Vec a, Vec b) { return _mm256_add_ps(a, b); }
+inline float vsum(Vec a) {
+  alignas(32) float v[8];
+  _mm256_store_ps(v, a);
+  float s = 0;
+  for (float x : v) s += x;
+  return s;
+}
+#else
+constexpr int kLanes = 1;
+constexpr const char* kIsa = "scalar";
+using Vec = float;
+inline Vec vset(float x) { return x; }
+inline Vec vfma(Vec a, Vec b, Vec c) { return std::fma(a, b, c); }
+inline Vec vadd(Vec a, Vec b) { return a + b; }
+inline float vsum(Vec a) { return a; }
+#endif
+
+// iterations x kChains vector FMAs; the result depends on every one, so none is dropped
+[[gnu::noinline]] inline float fma_chains(long iterations, float seed) {
+  Vec acc[kChains];
+  for (int i = 0; i < kChains; ++i) acc[i] = vset(seed + 0.01f * static_cast<float>(i));
+  const Vec m = vset(0.9999999f), c = vset(1e-7f);
+  for (long it = 0; it < iterations; ++it) {
+#pragma GCC unroll 16
+    for (int i = 0; i < kChains; ++i) acc[i] = vfma(acc[i], m, c);
+  }
+  Vec total = acc[0];
+  for (int i = 1; i < kChains; ++i) total = vadd(total, acc[i]);
+  return vsum(total);
+}
+
+}  // namespace detail
+
+// Measures once per program (the best of several ~50 ms runs, after a warm-up that lets
+// the clock settle) and remembers the result.
+inline const FmaPeak& fma_peak() {
+  static const FmaPeak peak = [] {
+    using namespace detail;
+    volatile float sink = 0;
+    long iterations = 1 << 16;
+    // grow the run until it takes about 50 ms of CPU time
+    for (;;) {
+      const double t0 = thread_cpu_seconds();
+      sink = sink + fma_chains(iterations, 1.0f);
+      if (thread_cpu_seconds() - t0 > 0.05) break;
+      iterations *= 2;
+    }
+    double best = 0;
+    for (int run = 0; run < 7; ++run) {
+      const double t0 = thread_cpu_seconds();
+      sink = sink + fma_chains(iterations, 1.0f + 1e-3f * static_cast<float>(run));
+      const double seconds = thread_cpu_seconds() - t0;
+      best = std::max(best, 2.0 * kChains * kLanes * static_cast<double>(iterations) / seconds);
+    }
+    FmaPeak p;
+    p.flops_per_s = best;
+    p.lanes = kLanes;
+    p.isa = kIsa;
+    return p;
+  }();
+  return peak;
+}
+
+// Adds the peak to the benchmark's context line (printed once before the table).
+inline void add_fma_peak_context() {
+  const FmaPeak& p = fma_peak();
+  char text[96];
+  std::snprintf(text, sizeof text, "%.1f GFLOP/s (%s, %d floats per FMA, one thread)", p.flops_per_s * 1e-9, p.isa,
+                p.lanes);
+  benchmark::AddCustomContext("fma_peak", text);
+}
+
+// CPU time of this thread from construction: start one right before a benchmark's
+// `for (auto _ : state)` loop and hand it to report_flops after the loop.
+class CpuTimer {
+ public:
+  CpuTimer() : start_(detail::thread_cpu_seconds()) {}
+  double seconds() const { return detail::thread_cpu_seconds() - start_; }
+
+ private:
+  double start_;
+};
+
+// Sets the counters FLOP (per iteration), GFLOP/s and peak (the fraction of fma_peak())
+// for a benchmark whose every iteration does `flops_per_iteration` FLOP, from the CPU
+// time of its loop (plain values, so the table shows no "/s" suffix).
+inline void report_flops(benchmark::State& state, double flops_per_iteration, const CpuTimer& loop) {
+  const double seconds = loop.seconds();
+  const double rate = seconds > 0 ? flops_per_iteration * static_cast<double>(state.iterations()) / seconds : 0.0;
+  state.counters["FLOP"] = flops_per_iteration;
+  state.counters["GFLOP/s"] = rate * 1e-9;
+  state.counters["peak"] = rate / fma_peak().flops_per_s;
+}
+
+}  // namespace xplore::bench
