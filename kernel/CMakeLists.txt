@@ -12,6 +12,8 @@ add_library(xplore_kernel STATIC
   src/run_reader.cc
   src/run_store.cc
   src/suggest.cc
+  src/sweep.cc
+  src/sweep_runner.cc
   src/tensorboard.cc
   src/trainer.cc
   src/video_writer.cc

@@ -5,6 +5,10 @@
 #include <map>
 #include <sstream>
 #include <cstring>
+#include <ctime>
+#include <fstream>
+#include <thread>
+#include <unistd.h>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -12,6 +16,8 @@
 #include "check.h"
 #include "plot.h"
 #include "render.h"
+#include "sweep.h"
+#include "sweep_runner.h"
 #include "run_reader.h"
 #include "experiment.h"
 #include "loader.h"
@@ -48,6 +54,13 @@ commands:
                           the same seeds as its evaluation) and draw them offscreen: an
                           H.264 video (needs ffmpeg), a GIF, or a PNG strip of --frames
                           frames; --policy also takes an explorer's policy (qx) or random
+  sweep SWEEP.toml [--jobs N] [--backend local|slurm] [--sbatch OPTION]... [--output DIR]
+                          every run of a sweep (variants x grid x seeds, see sweep.h):
+                          N local processes at once (default: one per core), or one
+                          Slurm job array; submitting again skips done runs and resumes
+                          interrupted ones from their checkpoints
+  sweep status SWEEP.toml|SWEEP_DIR
+                          runs done, running, interrupted, failed; outcomes per variant
   plugins                 list every plugin and component with its parameters
   check ID_OR_PLUGIN_FILE [GTEST_FLAGS]
                           run the conformance suites on one component or on every
@@ -61,7 +74,7 @@ options for every command:
 
 struct CommandLine {
   std::string command;
-  std::vector<std::string> positional, overrides, plugin_paths, passthrough;
+  std::vector<std::string> positional, overrides, plugin_paths, passthrough, sbatch_args;
   std::map<std::string, std::string> options;  // -o, --x, --y, --smooth, --milestones
   bool force = false;
 };
@@ -78,8 +91,10 @@ CommandLine parse(int argc, char** argv) {
     else if (a.rfind("--set=", 0) == 0) cl.overrides.push_back(a.substr(6));
     else if (a == "--plugin-path") cl.plugin_paths.push_back(value("--plugin-path"));
     else if (a == "--force") cl.force = true;
+    else if (a == "--sbatch") cl.sbatch_args.push_back(value("--sbatch"));
     else if (a == "-o" || a == "--x" || a == "--y" || a == "--smooth" || a == "--milestones" || a == "--policy" ||
-             a == "--episodes" || a == "--steps" || a == "--size" || a == "--fps" || a == "--every" || a == "--frames")
+             a == "--episodes" || a == "--steps" || a == "--size" || a == "--fps" || a == "--every" || a == "--frames" ||
+             a == "--jobs" || a == "--backend" || a == "--output")
       cl.options[a] = value(a.c_str());
     else if (a == "-h" || a == "--help") cl.command = "help";
     else if (a.rfind("--gtest", 0) == 0) cl.passthrough.push_back(a);
@@ -138,13 +153,22 @@ std::unique_ptr<Experiment> assemble(const fs::path& manifest, const CommandLine
   return nullptr;
 }
 
-int cmd_run(const CommandLine& cl) {
-  if (cl.positional.size() != 1) {
-    std::fprintf(stderr, "usage: xplore run MANIFEST [--set SECTION.KEY=VALUE]... [--force]\n");
-    return kExitUsage;
+// Trains the experiment of a manifest (with cl's overrides); a sweep file is refused
+// unless `sweep_run` (it is then the base of one of its runs).
+int run_manifest(const fs::path& manifest, const CommandLine& cl, bool sweep_run) {
+  if (!sweep_run) {
+    try {
+      if (load_manifest(manifest, cl.overrides).is_sweep) {
+        std::fprintf(stderr, "error: %s is a sweep (it has a [sweep] table): run it with `xplore sweep %s`\n",
+                     manifest.c_str(), manifest.c_str());
+        return kExitUsage;
+      }
+    } catch (const ManifestError&) {
+      // assemble reports it
+    }
   }
   int failed = 0;
-  auto x = assemble(cl.positional[0], cl, failed);
+  auto x = assemble(manifest, cl, failed);
   if (!x) return failed;
 
   const fs::path dir = x->run.output / x->run.name / ("seed" + std::to_string(x->run.seed));
@@ -164,13 +188,16 @@ int cmd_run(const CommandLine& cl) {
   return 0;
 }
 
-// Continues a run from its newest readable checkpoint, with the manifest it was started with.
-int cmd_resume(const CommandLine& cl) {
+int cmd_run(const CommandLine& cl) {
   if (cl.positional.size() != 1) {
-    std::fprintf(stderr, "usage: xplore resume RUN_DIR\n");
+    std::fprintf(stderr, "usage: xplore run MANIFEST [--set SECTION.KEY=VALUE]... [--force]\n");
     return kExitUsage;
   }
-  const fs::path dir = cl.positional[0];
+  return run_manifest(cl.positional[0], cl, false);
+}
+
+// Continues a run from its newest readable checkpoint, with the manifest it was started with.
+int resume_dir(const fs::path& dir, const CommandLine& cl) {
   const fs::path manifest = dir / "manifest.resolved.toml";
   if (!fs::exists(manifest)) {
     std::fprintf(stderr, "error: %s is not a run folder (no manifest.resolved.toml)\n", dir.c_str());
@@ -218,6 +245,107 @@ int int_option(const CommandLine& cl, const std::string& flag, int fallback) {
   }
   if (used != it->second.size()) throw std::invalid_argument(flag + " expects an integer, got '" + it->second + "'");
   return v;
+}
+
+int cmd_resume(const CommandLine& cl) {
+  if (cl.positional.size() != 1) {
+    std::fprintf(stderr, "usage: xplore resume RUN_DIR\n");
+    return kExitUsage;
+  }
+  return resume_dir(cl.positional[0], cl);
+}
+
+// `xplore sweep run-one FILE INDEX`: one run of a sweep, its output appended to its log,
+// its status file kept; resumes from the run's checkpoint when it has one.
+int sweep_run_one(const Sweep& sweep, std::size_t index, const CommandLine& cl) {
+  const SweepRun& r = sweep.runs.at(index);
+  fs::create_directories(r.log.parent_path());
+  std::FILE* log = std::fopen(r.log.c_str(), "a");
+  if (!log) {
+    std::fprintf(stderr, "error: cannot open the log %s\n", r.log.c_str());
+    return kExitFailure;
+  }
+  std::fflush(stdout);
+  std::fflush(stderr);
+  dup2(fileno(log), 1);
+  dup2(fileno(log), 2);
+  std::fclose(log);
+  const auto now = std::time(nullptr);
+  std::printf("=== %s seed %lld, attempt at %s", r.label.c_str(), static_cast<long long>(r.seed), std::ctime(&now));
+  write_status(r, RunState::running);
+  int code = 0;
+  if (fs::exists(r.dir / "manifest.resolved.toml") && latest_checkpoint(r.dir)) {
+    code = resume_dir(r.dir, cl);
+  } else {
+    CommandLine one = cl;
+    one.overrides = r.overrides;
+    one.force = true;  // a run folder without a checkpoint holds nothing worth keeping
+    code = run_manifest(sweep.base, one, true);
+  }
+  std::fflush(stdout);
+  write_status(r, code == 0 ? RunState::done : RunState::failed, code);
+  return code;
+}
+
+// The sweep a command names: a sweep file, or a sweep folder (which records its file).
+Sweep sweep_named(const fs::path& path) {
+  if (fs::is_directory(path)) {
+    std::ifstream in(path / "sweep_file");
+    std::string file;
+    if (!std::getline(in, file)) throw ManifestError(path.string() + ": not a sweep folder (no sweep_file)");
+    fs::path dir = fs::absolute(path).lexically_normal();
+    if (dir.filename().empty()) dir = dir.parent_path();  // a trailing '/'
+    return load_sweep(file, dir.parent_path());  // wherever the folder is now
+  }
+  return load_sweep(path);
+}
+
+int cmd_sweep(const CommandLine& cl) {
+  const char* usage = "usage: xplore sweep SWEEP.toml [--jobs N] [--backend local|slurm] [--sbatch OPTION]... [--output DIR]\n"
+                      "       xplore sweep status SWEEP.toml|SWEEP_DIR\n"
+                      "       xplore sweep run-one SWEEP.toml INDEX\n";
+  const auto& p = cl.positional;
+  try {
+    if (p.size() == 2 && p[0] == "status") {
+      print_sweep_table(sweep_named(p[1]));
+      return 0;
+    }
+    if (p.size() == 3 && p[0] == "run-one") {
+      const Sweep sweep = load_sweep(p[1], cl.options.count("--output") ? fs::path(cl.options.at("--output")) : fs::path());
+      const int index = std::stoi(p[2]);
+      if (index < 0 || static_cast<std::size_t>(index) >= sweep.runs.size())
+        throw std::invalid_argument("run index " + p[2] + " is outside 0.." + std::to_string(sweep.runs.size() - 1));
+      return sweep_run_one(sweep, static_cast<std::size_t>(index), cl);
+    }
+    if (p.size() != 1) {
+      std::fprintf(stderr, "%s", usage);
+      return kExitUsage;
+    }
+    const Sweep sweep = load_sweep(p[0], cl.options.count("--output") ? fs::path(cl.options.at("--output")) : fs::path());
+    // every run's manifest must load before any starts
+    for (const auto& r : sweep.runs) load_manifest(sweep.base, r.overrides);
+    fs::create_directories(sweep.dir);
+    std::ofstream(sweep.dir / "sweep_file") << fs::absolute(sweep.file).string() << "\n";
+    SweepOptions o;
+    o.xplore = fs::read_symlink("/proc/self/exe");
+    o.plugin_paths = cl.plugin_paths;
+    o.sbatch_args = cl.sbatch_args;
+    const std::string backend = cl.options.count("--backend") ? cl.options.at("--backend") : "local";
+    if (backend == "slurm") return submit_slurm(sweep, o);
+    if (backend != "local") throw std::invalid_argument("--backend is local or slurm, got '" + backend + "'");
+    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+    o.jobs = int_option(cl, "--jobs", static_cast<int>(cores));
+    if (o.jobs < 1) throw std::invalid_argument("--jobs must be at least 1");
+    const int failed = run_local(sweep, o);
+    print_sweep_table(sweep);
+    return failed == 0 ? 0 : kExitFailure;
+  } catch (const ManifestError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n%s", e.what(), usage);
+    return kExitFailure;
+  }
 }
 
 // Renders a run's policy; RUN_DIR uses its newest readable checkpoint.
@@ -420,6 +548,7 @@ int main(int argc, char** argv) {
   if (cl.command == "table") return cmd_table(cl);
   if (cl.command == "check") return cmd_check(cl);
   if (cl.command == "render") return cmd_render(cl);
+  if (cl.command == "sweep") return cmd_sweep(cl);
   if (cl.command == "version") {
     std::printf("xplore %s (SDK %s, ABI %u, %s)\n", kSdkVersion, kSdkVersion, kAbiVersion, kToolchainTag);
     return 0;

@@ -17,7 +17,7 @@ namespace fs = std::filesystem;
 namespace xplore::kernel {
 namespace {
 
-const std::vector<std::string> kTopLevel = {"include", "run", "trainer", "env", "learner", "explorer"};
+const std::vector<std::string> kTopLevel = {"include", "run", "trainer", "env", "learner", "explorer", "sweep"};
 
 SourceRef ref_of(const toml::source_region& r) {
   SourceRef s;
@@ -98,9 +98,6 @@ void apply_override(toml::table& root, const std::string& text) {
     throw ManifestError("--set " + text + ": expected section.key=value");
   const std::string path = text.substr(0, eq);
   const std::string value = text.substr(eq + 1);
-  const auto dot = path.find('.');
-  if (dot == std::string::npos)
-    throw ManifestError("--set " + text + ": expected section.key=value (e.g. learner.lr=3e-4)");
   const std::string source = "--set " + text;
   toml::table parsed;
   try {
@@ -109,6 +106,16 @@ void apply_override(toml::table& root, const std::string& text) {
     // a bare word is a string
     parsed = toml::parse("v = \"\"", source);
     parsed.insert_or_assign("v", toml::value<std::string>(value));
+  }
+  const auto dot = path.find('.');
+  if (dot == std::string::npos) {
+    // a whole section given as an inline table replaces that section
+    if (!parsed.get("v")->is_table())
+      throw ManifestError(source + ": expected section.key=value (e.g. learner.lr=3e-4) or section={inline table}");
+    const toml::key key(path, parsed.begin()->first.source());
+    root.erase(path);
+    root.insert(key, *parsed.get("v"));
+    return;
   }
   // walk section.sub.key, creating tables on the way
   toml::table* t = &root;
@@ -198,6 +205,7 @@ Manifest load_manifest(const fs::path& file, const std::vector<std::string>& ove
   m.env = read_section(root, "env", true);
   m.learner = read_section(root, "learner", true);
   m.explorer = read_section(root, "explorer", true);
+  m.is_sweep = root.contains("sweep");
   for (const char* required : {"env", "learner", "explorer"})
     if (!root.get(required)) throw ManifestError(file.string() + ": missing the [" + std::string(required) + "] table");
 

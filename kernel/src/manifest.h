@@ -32,11 +32,12 @@ struct Manifest {
   std::filesystem::path dir;   // the folder relative paths are resolved against
   Section run, trainer, env, learner, explorer;
   std::vector<std::filesystem::path> plugin_paths;  // [run] plugin_paths, resolved
+  bool is_sweep = false;  // the file has a [sweep] table (see sweep.h); its runs start from the rest
 };
 
 // Reads a manifest, following `include` (relative to the including file, cycles are an
 // error) and applying overrides of the form "section.key=value" (value in TOML syntax;
-// a bare word is a string). Checks the top-level layout; values are checked later
+// a bare word is a string) or "section={inline table}" (replaces the whole section). Checks the top-level layout; values are checked later
 // against schemas by `validate`.
 Manifest load_manifest(const std::filesystem::path& file, const std::vector<std::string>& overrides);
 

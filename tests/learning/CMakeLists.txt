@@ -7,11 +7,7 @@ add_test(NAME learning.pendulum_td3_cem
           ${CMAKE_CURRENT_BINARY_DIR}/pendulum_td3_cem eval_return -200)
 set_tests_properties(learning.pendulum_td3_cem PROPERTIES LABELS learning TIMEOUT 600)
 
-# the quickstart runs and shows learning
-add_test(NAME learning.quickstart
-  COMMAND ${expect} $<TARGET_FILE:xplore> ${PROJECT_SOURCE_DIR}/experiments/quickstart.toml
-          ${CMAKE_CURRENT_BINARY_DIR}/quickstart eval_return -400)
-set_tests_properties(learning.quickstart PROPERTIES LABELS learning TIMEOUT 600)
+# (the quickstart, a sweep, is checked in tests/sweep)
 
 # dueling double DQN with epsilon-greedy solves CartPole-v1: an evaluation (10 greedy
 # episodes) returns at least 475 within 60k steps (DQN oscillates on CartPole after

@@ -1,0 +1,181 @@
+// The local process pool (fork, exec, waitpid), the Slurm array script, and the sweep table.
+#include "sweep_runner.h"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <stdexcept>
+
+#include "run_reader.h"
+
+namespace fs = std::filesystem;
+
+namespace xplore::kernel {
+namespace {
+
+std::vector<std::string> run_one_args(const Sweep& sweep, const SweepOptions& o, const std::string& index) {
+  std::vector<std::string> args = {o.xplore.string(), "sweep", "run-one", fs::absolute(sweep.file).string(), index,
+                                   "--output", fs::absolute(sweep.dir.parent_path()).string()};
+  for (const auto& p : o.plugin_paths) {
+    args.push_back("--plugin-path");
+    args.push_back(fs::absolute(p).string());
+  }
+  return args;
+}
+
+pid_t spawn(const std::vector<std::string>& args) {
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(argv[0], argv.data());
+    std::perror("xplore sweep: exec");
+    _exit(127);
+  }
+  return pid;
+}
+
+std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+}  // namespace
+
+std::vector<const SweepRun*> runs_to_start(const Sweep& sweep) {
+  std::vector<const SweepRun*> out;
+  for (const auto& r : sweep.runs) {
+    const RunState s = run_state(r);
+    if (s != RunState::done && s != RunState::running) out.push_back(&r);
+  }
+  return out;
+}
+
+int run_local(const Sweep& sweep, const SweepOptions& o) {
+  const auto todo = runs_to_start(sweep);
+  std::printf("sweep %s: %zu runs, %zu to run, %d at a time -> %s\n", sweep.name.c_str(), sweep.runs.size(), todo.size(),
+              o.jobs, sweep.dir.c_str());
+  std::fflush(stdout);
+  using Clock = std::chrono::steady_clock;
+  std::map<pid_t, std::pair<const SweepRun*, Clock::time_point>> active;
+  std::size_t next = 0;
+  int failed = 0, finished = 0;
+  while (next < todo.size() || !active.empty()) {
+    while (next < todo.size() && static_cast<int>(active.size()) < o.jobs) {
+      const SweepRun* r = todo[next++];
+      active[spawn(run_one_args(sweep, o, std::to_string(r->index)))] = {r, Clock::now()};
+      std::printf("start   %-28s seed %lld\n", r->label.c_str(), static_cast<long long>(r->seed));
+      std::fflush(stdout);
+    }
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, 0);
+    if (pid < 0) break;
+    const auto it = active.find(pid);
+    if (it == active.end()) continue;
+    const auto [r, t0] = it->second;
+    active.erase(it);
+    ++finished;
+    const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    if (!ok) ++failed;
+    std::printf("%s %-28s seed %lld  %.0f s  [%d/%zu]%s%s\n", ok ? "done   " : "FAILED ", r->label.c_str(),
+                static_cast<long long>(r->seed), seconds, finished, todo.size(), ok ? "" : "  log: ",
+                ok ? "" : r->log.c_str());
+    std::fflush(stdout);
+  }
+  return failed;
+}
+
+int submit_slurm(const Sweep& sweep, const SweepOptions& o) {
+  const auto todo = runs_to_start(sweep);
+  if (todo.empty()) {
+    std::printf("sweep %s: every run is done or running; nothing to submit\n", sweep.name.c_str());
+    return 0;
+  }
+  if (std::system("command -v sbatch >/dev/null 2>&1") != 0)
+    throw std::runtime_error("--backend slurm needs sbatch on PATH (a Slurm login node)");
+  std::string indices;
+  for (const SweepRun* r : todo) indices += (indices.empty() ? "" : ",") + std::to_string(r->index);
+  const fs::path dir = sweep.dir / "slurm";
+  fs::create_directories(dir);
+  const fs::path script = dir / "array.sbatch";
+  {
+    std::ofstream out(script, std::ios::trunc);
+    out << "#!/bin/bash\n"
+        << "# written by xplore sweep: one array task per run; each appends to its own log in ../logs\n"
+        << "#SBATCH --job-name=xplore-" << sweep.name << "\n"
+        << "#SBATCH --array=" << indices << "\n"
+        << "#SBATCH --output=" << (dir / "task-%a.out").string() << "\n";
+    for (const auto& a : o.sbatch_args) out << "#SBATCH " << a << "\n";
+    std::string cmd;
+    for (const auto& a : run_one_args(sweep, o, "\"$SLURM_ARRAY_TASK_ID\"")) {
+      cmd += cmd.empty() ? "" : " ";
+      cmd += a.front() == '"' ? a : shell_quote(a);
+    }
+    out << "exec " << cmd << "\n";
+  }
+  std::printf("sweep %s: %zu runs to start -> %s\n", sweep.name.c_str(), todo.size(), script.c_str());
+  std::fflush(stdout);
+  const int code = std::system(("sbatch " + shell_quote(script.string())).c_str());
+  return WIFEXITED(code) ? WEXITSTATUS(code) : 1;
+}
+
+void print_sweep_table(const Sweep& sweep) {
+  std::map<RunState, int> counts;
+  struct Row {
+    int runs = 0, done = 0, reached = 0, with_success = 0;
+    std::vector<double> returns;
+  };
+  std::vector<std::string> order;
+  std::map<std::string, Row> rows;
+  for (const auto& r : sweep.runs) {
+    const RunState s = run_state(r);
+    ++counts[s];
+    if (!rows.count(r.label)) order.push_back(r.label);
+    Row& row = rows[r.label];
+    ++row.runs;
+    if (s != RunState::done) continue;
+    ++row.done;
+    try {
+      const RunRecord rec = read_run(r.dir);
+      const auto ret = rec.column("eval_return");
+      if (!ret.empty() && !std::isnan(ret.back())) row.returns.push_back(ret.back());
+      const auto success = rec.column("eval_success");
+      if (!success.empty() && !std::isnan(success.back())) {
+        ++row.with_success;
+        if (success.back() >= 0.5) ++row.reached;
+      }
+    } catch (const std::exception&) {
+      // a done run whose metrics cannot be read shows as done with no figures
+    }
+  }
+  std::printf("\nsweep %s: %zu runs:", sweep.name.c_str(), sweep.runs.size());
+  for (RunState s : {RunState::done, RunState::running, RunState::interrupted, RunState::failed, RunState::pending})
+    if (counts[s]) std::printf("  %d %s", counts[s], to_string(s));
+  std::printf("\n\n  %-28s %6s  %-22s %s\n", "method", "done", "final eval return", "reached the goal");
+  for (const auto& label : order) {
+    const Row& row = rows[label];
+    double mean = 0, var = 0;
+    for (double v : row.returns) mean += v;
+    if (!row.returns.empty()) mean /= static_cast<double>(row.returns.size());
+    for (double v : row.returns) var += (v - mean) * (v - mean);
+    const double sd = row.returns.size() > 1 ? std::sqrt(var / static_cast<double>(row.returns.size() - 1)) : 0.0;
+    char done[32], ret[64] = "-", reached[48] = "-";
+    std::snprintf(done, sizeof done, "%d/%d", row.done, row.runs);
+    if (!row.returns.empty()) std::snprintf(ret, sizeof ret, "%.1f +/- %.1f", mean, sd);
+    if (row.with_success > 0) std::snprintf(reached, sizeof reached, "%d of %d seeds", row.reached, row.with_success);
+    std::printf("  %-28s %6s  %-22s %s\n", label.c_str(), done, ret, reached);
+  }
+  std::printf("\n  runs: %s   plot: xplore plot %s -o fig.png\n", sweep.dir.c_str(), sweep.dir.c_str());
+  std::fflush(stdout);
+}
+
+}  // namespace xplore::kernel

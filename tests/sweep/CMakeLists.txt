@@ -1,0 +1,13 @@
+# `xplore sweep` on this machine: variants x grid x seeds, failures, resubmission, SIGKILL
+# and resume, status and plot.
+add_test(NAME sweep.local_pool_end_to_end
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_local.sh $<TARGET_FILE:xplore> ${CMAKE_CURRENT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/work)
+set_tests_properties(sweep.local_pool_end_to_end PROPERTIES LABELS sweep TIMEOUT 300)
+
+# the quickstart (the README's main job) shows the paper in miniature: QXplore reaches
+# MountainCarContinuous's goal in at least 2 of its 3 seeds, epsilon-greedy in at most 1
+add_test(NAME learning.quickstart_qxplore_beats_epsilon_greedy
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_reaching.sh $<TARGET_FILE:xplore> ${PROJECT_SOURCE_DIR}/experiments/quickstart.toml
+          ${CMAKE_CURRENT_BINARY_DIR}/quickstart qxplore:2:3 epsilon_greedy:0:1)
+set_tests_properties(learning.quickstart_qxplore_beats_epsilon_greedy PROPERTIES LABELS learning TIMEOUT 900)

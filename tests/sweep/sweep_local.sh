@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# `xplore sweep` on this machine, end to end: every combination runs in its own folder;
+# failed runs keep their logs; `sweep status` counts states; submitting again skips done
+# runs; a sweep killed with SIGKILL leaves an interrupted run that the next submission
+# resumes from its checkpoint; `xplore plot` aggregates the sweep folder.
+#   sweep_local.sh XPLORE TESTS_DIR WORK_DIR
+set -euo pipefail
+xplore=$1 here=$2 work=$3
+rm -rf "$work" && mkdir -p "$work"
+fail() { echo "FAIL: $*"; exit 1; }
+
+set +e
+"$xplore" sweep "$here/tiny_sweep.toml" --output "$work" --jobs 2 >"$work/first.txt" 2>&1
+code=$?
+set -e
+cat "$work/first.txt"
+[[ $code == 1 ]] || fail "a sweep with failed runs exits 1, got $code"
+done_runs=$(find "$work/tiny" -name metrics.csv | wc -l)
+[[ $done_runs == 8 ]] || fail "expected 8 finished runs (2 variants x 2 lr x 2 seeds), found $done_runs"
+grep -q "sigma = 0.2" "$work/tiny/gaussian_lr-0.001/seed1/manifest.resolved.toml" || fail "the variant's section was not applied"
+grep -q 'noise = "uniform"' "$work/tiny/uniform_lr-0.001/seed2/manifest.resolved.toml" || fail "the variant's key was not applied"
+grep -Eq "^lr = (0.0003|3e-04|0.00029999999999999997)$" "$work/tiny/uniform_lr-3e-04/seed1/manifest.resolved.toml" ||
+  fail "the grid value was not applied: $(ls "$work/tiny")"
+grep -q "hidden" "$work/tiny/logs/broken_lr-0.001_seed1.log" || fail "the failed run's log does not say why"
+"$xplore" sweep status "$work/tiny" >"$work/status.txt"
+cat "$work/status.txt"
+grep -q "12 runs:  8 done  4 failed" "$work/status.txt" || fail "status counts"
+grep -Eq "^  gaussian_lr-0.001 +2/2 " "$work/status.txt" || fail "status table"
+
+# again: the done runs are skipped, the failed ones tried again (and fail again)
+set +e
+"$xplore" sweep "$here/tiny_sweep.toml" --output "$work" --jobs 2 >"$work/second.txt" 2>&1
+set -e
+grep -q "12 runs, 4 to run" "$work/second.txt" || fail "resubmission: $(head -1 "$work/second.txt")"
+[[ $(grep -c "=== broken_lr-0.001 seed 1" "$work/tiny/logs/broken_lr-0.001_seed1.log") == 2 ]] ||
+  fail "the log should hold both attempts"
+
+# SIGKILL the whole sweep after the run's first checkpoint; it shows as interrupted and
+# the next submission resumes it from that checkpoint
+setsid "$xplore" sweep "$here/long_sweep.toml" --output "$work" --jobs 1 >"$work/long1.txt" 2>&1 &
+leader=$!
+for _ in $(seq 1 1000); do
+  compgen -G "$work/long/long/seed3/checkpoints/*.ckpt" >/dev/null && break
+  sleep 0.01
+done
+kill -9 -- -"$leader" 2>/dev/null || fail "the long run finished before it could be killed"
+wait "$leader" 2>/dev/null || true
+"$xplore" sweep status "$work/long" | grep -q "1 interrupted" || fail "a killed run should show as interrupted"
+"$xplore" sweep "$here/long_sweep.toml" --output "$work" --jobs 1 >"$work/long2.txt" 2>&1 || fail "resume: $(cat "$work/long2.txt")"
+grep -q "^resume .* from step-" "$work/long/logs/long_seed3.log" || fail "the interrupted run did not resume from its checkpoint"
+"$xplore" sweep status "$work/long" | grep -q "1 runs:  1 done" || fail "the resumed run should be done"
+rows=$(($(wc -l <"$work/long/long/seed3/metrics.csv") - 1))
+[[ $rows == 20 ]] || fail "the resumed run has $rows metrics rows, expected 20"
+echo "killed, shown as interrupted, resumed from its checkpoint: 20 metrics rows"
+
+"$xplore" plot "$work/tiny" -o "$work/tiny.png" >/dev/null || fail "plot of the sweep folder"
+[[ -s $work/tiny.png && -s $work/tiny.csv ]] || fail "plot files"
+echo "sweep folder plotted: $work/tiny.png"
