@@ -397,8 +397,12 @@ int cmd_render(const CommandLine& cl) {
                  dir.c_str());
     return kExitFailure;
   }
+  // rendering touches no replay and writes no checkpoint: allocate and check neither
+  CommandLine rc = cl;
+  rc.overrides.push_back("trainer.replay_capacity=1");
+  rc.overrides.push_back("trainer.checkpoint_every=0");
   int failed = 0;
-  auto x = assemble(manifest, cl, failed);
+  auto x = assemble(manifest, rc, failed);
   if (!x) return failed;
   try {
     const RenderSummary s = render_episodes(*x, checkpoint, o);
