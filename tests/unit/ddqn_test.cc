@@ -1,6 +1,7 @@
 // Unit tests of the ddqn-v1 learner: registration, the dueling network and its gradient,
 // double-DQN targets and TD errors, target copies, learning on toy problems, checkpoints,
-// determinism, rejection of Box actions and allocation-free updates.
+// determinism, rejection of Box actions and allocation-free updates; and the conv trunk on
+// image-shaped observations (MinAtar's 10x10xC).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -114,8 +115,34 @@ std::vector<float> q_of(const QNetwork& net, std::span<const float> obs) {
 
 std::vector<float> all_params(const QNetwork& net) {
   std::vector<float> p;
-  for (int i = 0; i < net.num_blocks(); ++i) p.insert(p.end(), net.block(i).params().begin(), net.block(i).params().end());
+  for (int i = 0; i < net.num_groups(); ++i) p.insert(p.end(), net.group_params(i).begin(), net.group_params(i).end());
   return p;
+}
+
+// A MinAtar-like spec: a Box of height * width * channels floats in [0, 1] with its image
+// shape, and 6 actions.
+EnvSpec image_spec(int height = 10, int width = 10, int channels = 4, int actions = 6) {
+  EnvSpec spec;
+  spec.observation = Space::box(static_cast<std::size_t>(height * width * channels), 0.0f, 1.0f);
+  spec.observation_shape = {static_cast<std::size_t>(height), static_cast<std::size_t>(width),
+                            static_cast<std::size_t>(channels)};
+  spec.action = Space::discrete(actions);
+  spec.max_episode_steps = 100;
+  return spec;
+}
+
+// Random sparse binary images (about one pixel in eight of each channel lit), like MinAtar's.
+Batch image_batch(int rows, std::uint64_t seed, int obs_dim = 400, int actions = 6) {
+  Rng rng(seed);
+  Batch b(static_cast<std::size_t>(rows), static_cast<std::size_t>(obs_dim), 1);
+  for (int r = 0; r < rows; ++r) {
+    for (float& x : b.obs(r)) x = rng.uniform() < 0.125f ? 1.0f : 0.0f;
+    for (float& x : b.next_obs(r)) x = rng.uniform() < 0.125f ? 1.0f : 0.0f;
+    b.action(r)[0] = static_cast<float>(rng.integer(actions));
+    b.reward()[r] = rng.uniform(-1.0f, 1.0f);
+    b.terminated()[r] = rng.uniform() < 0.25f ? 1.0f : 0.0f;
+  }
+  return b;
 }
 
 // ---- registration and parameters ----------------------------------------------------
@@ -130,14 +157,14 @@ TEST(DdqnPlugin, RegistersOneLearnerWithDocumentedSchema) {
   EXPECT_EQ(entries[0].id, "ddqn-v1");
   EXPECT_EQ(entries[0].kind, ComponentKind::learner);
   ASSERT_TRUE(entries[0].make_learner);
-  for (const char* key : {"hidden", "layers", "head_hidden", "dueling", "double", "gamma", "lr", "optimizer",
-                          "rmsprop_decay", "rmsprop_eps", "rmsprop_centered", "adam_eps", "target_update",
-                          "huber_delta", "grad_clip"}) {
+  for (const char* key : {"hidden", "layers", "head_hidden", "dueling", "conv_filters", "conv_kernel", "conv_stride",
+                          "double", "gamma", "lr", "optimizer", "rmsprop_decay", "rmsprop_eps", "rmsprop_centered",
+                          "adam_eps", "target_update", "huber_delta", "grad_clip"}) {
     const ParamSpec* spec = entries[0].schema.find(key);
     ASSERT_NE(spec, nullptr) << key;
     EXPECT_FALSE(spec->doc.empty()) << key;
   }
-  EXPECT_EQ(entries[0].schema.specs().size(), 15u);
+  EXPECT_EQ(entries[0].schema.specs().size(), 18u);
   LearnerContext ctx{discrete_spec(), Rng(1), 1, "learner"};
   auto learner = entries[0].make_learner(apply_schema(entries[0].schema, Params{}), ctx);
   ASSERT_NE(learner, nullptr);
@@ -159,6 +186,10 @@ TEST(DdqnPlugin, DefaultsFollowDopamine) {
   EXPECT_EQ(c.target_update, 2000);  // Dopamine's 8000 env steps at one update per 4
   EXPECT_FLOAT_EQ(c.huber_delta, 1.0f);
   EXPECT_EQ(c.grad_clip, 0.0f);
+  // MinAtar's DQN convolution: 16 filters of 3x3, stride 1
+  EXPECT_EQ(c.conv_filters, 16);
+  EXPECT_EQ(c.conv_kernel, 3);
+  EXPECT_EQ(c.conv_stride, 1);
 }
 
 TEST(DdqnPlugin, BoundsAndChoicesAreEnforced) {
@@ -168,6 +199,9 @@ TEST(DdqnPlugin, BoundsAndChoicesAreEnforced) {
   EXPECT_THROW(resolve({{"huber_delta", 0.0}}), ParamError);
   EXPECT_THROW(resolve({{"optimizer", std::string("sgd")}}), ParamError);
   EXPECT_THROW(resolve({{"layers", std::int64_t{0}}}), ParamError);
+  EXPECT_THROW(resolve({{"conv_filters", std::int64_t{0}}}), ParamError);
+  EXPECT_THROW(resolve({{"conv_kernel", std::int64_t{0}}}), ParamError);
+  EXPECT_THROW(resolve({{"conv_stride", std::int64_t{0}}}), ParamError);
   EXPECT_NO_THROW(resolve({{"optimizer", std::string("adam")}, {"dueling", false}, {"double", false}}));
 }
 
@@ -188,8 +222,20 @@ TEST(DdqnPlugin, RejectsBoxActionsWithAClearMessage) {
 
 // ---- the network --------------------------------------------------------------------
 
+// The shape of a dense network (no convolution).
+QNetworkShape dense_shape(int obs_dim, int actions, int hidden, int layers, int head_hidden, bool dueling) {
+  QNetworkShape s;
+  s.obs_dim = obs_dim;
+  s.actions = actions;
+  s.hidden = hidden;
+  s.layers = layers;
+  s.head_hidden = head_hidden;
+  s.dueling = dueling;
+  return s;
+}
+
 TEST(QNetwork, DuelingCombinesValueAndCentredAdvantage) {
-  QNetwork net({.obs_dim = 3, .actions = 4, .hidden = 8, .layers = 2, .head_hidden = 5, .dueling = true});
+  QNetwork net(dense_shape(3, 4, 8, 2, 5, true));
   net.init(Rng(3));
   ASSERT_EQ(net.num_blocks(), 3);
   EXPECT_STREQ(net.block_name(1), "value");
@@ -211,21 +257,30 @@ TEST(QNetwork, DuelingCombinesValueAndCentredAdvantage) {
 }
 
 TEST(QNetwork, PlainHeadHasTwoBlocks) {
-  QNetwork net({.obs_dim = 3, .actions = 4, .hidden = 8, .layers = 1, .head_hidden = 0, .dueling = false});
+  QNetwork net(dense_shape(3, 4, 8, 1, 0, false));
   EXPECT_EQ(net.num_blocks(), 2);
   EXPECT_STREQ(net.block_name(1), "q");
   EXPECT_EQ(net.block(1).sizes(), (std::vector<int>{8, 4}));
   EXPECT_EQ(net.num_params(), (3u * 8 + 8) + (8u * 4 + 4));
 }
 
-// L = sum_rk c_rk Q_rk; checks dL/dparams of every block against central differences
-void check_gradient(bool dueling) {
-  SCOPED_TRACE(dueling ? "dueling" : "plain");
+// L = sum_rk c_rk Q_rk; checks dL/dparams of every group against central differences
+void check_gradient(bool dueling, bool image) {
+  SCOPED_TRACE(std::string(dueling ? "dueling" : "plain") + (image ? ", conv trunk" : ""));
   const int rows = 3, actions = 3;
-  QNetwork net({.obs_dim = 2, .actions = actions, .hidden = 6, .layers = 2, .head_hidden = 4, .dueling = dueling});
+  QNetworkShape shape = dense_shape(2, actions, 6, 2, 4, dueling);
+  if (image) {
+    // a 5x4x2 image through 3 filters of 2x2 at stride 1 (4x3 output pixels)
+    shape.obs_dim = 40;
+    shape.image_shape = {5, 4, 2};
+    shape.conv_filters = 3;
+    shape.conv_kernel = 2;
+  }
+  QNetwork net(shape);
   net.init(Rng(11));
+  EXPECT_EQ(net.has_conv(), image);
   Rng rng(4);
-  std::vector<float> obs(rows * 2), c(rows * actions);
+  std::vector<float> obs(static_cast<std::size_t>(rows) * shape.obs_dim), c(rows * actions);
   for (float& x : obs) x = rng.uniform(-1.0f, 1.0f);
   for (float& x : c) x = rng.uniform(-1.0f, 1.0f);
   auto loss = [&](QNetwork& n) {
@@ -237,25 +292,31 @@ void check_gradient(bool dueling) {
   net.zero_grad();
   loss(net);
   net.backward(c.data());
-  for (int b = 0; b < net.num_blocks(); ++b) {
-    const std::vector<float> analytic(net.block(b).grads().begin(), net.block(b).grads().end());
+  for (int g = 0; g < net.num_groups(); ++g) {
+    SCOPED_TRACE(net.group_name(g));
+    const std::vector<float> analytic(net.group_grads(g).begin(), net.group_grads(g).end());
     double max_abs = 0;
-    for (float g : analytic) max_abs = std::max(max_abs, static_cast<double>(std::abs(g)));
-    EXPECT_GT(max_abs, 1e-3) << "block " << b << " got no gradient";
+    for (float x : analytic) max_abs = std::max(max_abs, static_cast<double>(std::abs(x)));
+    EXPECT_GT(max_abs, 1e-3) << "group " << g << " got no gradient";
     for (std::size_t i = 0; i < analytic.size(); ++i) {
       QNetwork plus = net, minus = net;
       const float h = 1e-3f;
-      plus.block(b).params()[i] += h;
-      minus.block(b).params()[i] -= h;
+      plus.group_params(g)[i] += h;
+      minus.group_params(g)[i] -= h;
       const double numeric = (loss(plus) - loss(minus)) / (2.0 * h);
-      EXPECT_NEAR(analytic[i], numeric, 1e-3 + 1e-2 * std::abs(numeric)) << "block " << b << " param " << i;
+      EXPECT_NEAR(analytic[i], numeric, 1e-3 + 1e-2 * std::abs(numeric)) << "group " << g << " param " << i;
     }
   }
 }
 
 TEST(QNetwork, BackwardMatchesFiniteDifferences) {
-  check_gradient(true);
-  check_gradient(false);
+  check_gradient(true, false);
+  check_gradient(false, false);
+}
+
+TEST(QNetwork, BackwardThroughTheConvTrunkMatchesFiniteDifferences) {
+  check_gradient(true, true);
+  check_gradient(false, true);
 }
 
 // ---- acting -------------------------------------------------------------------------
@@ -526,17 +587,205 @@ TEST(Ddqn, SameSeedGivesIdenticalRunsAndAnotherSeedDiffers) {
   EXPECT_NE(snapshot(*a), snapshot(*c));
 }
 
+// ---- the conv trunk on image observations -------------------------------------------
+
+TEST(DdqnImage, AnImageShapeGivesAConvTrunkOfTheConfiguredShape) {
+  auto l = make(small({{"hidden", std::int64_t{32}}, {"layers", std::int64_t{1}}}), 3, image_spec());
+  const QNetwork& net = l->online();
+  ASSERT_TRUE(net.has_conv());
+  EXPECT_EQ(net.conv().shape(), (nn::ConvShape{10, 10, 4, 16, 3, 1}));
+  EXPECT_EQ(net.conv().activation(), nn::Activation::relu);
+  EXPECT_EQ(net.block(0).sizes(), (std::vector<int>{8 * 8 * 16, 32}));
+  ASSERT_EQ(net.num_groups(), 4);
+  EXPECT_STREQ(net.group_name(0), "conv");
+  EXPECT_STREQ(net.group_name(1), "trunk");
+  EXPECT_STREQ(net.group_name(3), "advantage");
+  const std::size_t conv_params = 16 * 3 * 3 * 4 + 16;
+  EXPECT_EQ(net.num_params(), conv_params + (1024u * 32 + 32) + (32u + 1) + (32u * 6 + 6));
+  EXPECT_EQ(all_params(l->target()), all_params(net));  // the target starts as a copy
+
+  // other settings, stride 2 on a 7x9 image
+  auto wide = make(small({{"conv_filters", std::int64_t{5}}, {"conv_kernel", std::int64_t{3}},
+                          {"conv_stride", std::int64_t{2}}, {"dueling", false}}),
+                   3, image_spec(7, 9, 2, 4));
+  EXPECT_EQ(wide->online().conv().shape(), (nn::ConvShape{7, 9, 2, 5, 3, 2}));
+  EXPECT_EQ(wide->online().block(0).input_dim(), 3 * 4 * 5);
+
+  // a plain vector keeps the dense network
+  auto dense = make(small(), 3);
+  EXPECT_FALSE(dense->online().has_conv());
+  EXPECT_EQ(dense->online().num_groups(), dense->online().num_blocks());
+}
+
+TEST(DdqnImage, ActsAndGivesTdErrorsOfTheRightShape) {
+  auto l = make(small(), 5, image_spec());
+  const Batch batch = image_batch(16, 7);
+  l->update(batch);
+  std::vector<float> delta(16);
+  l->td_error(batch, delta);
+  for (int r = 0; r < 16; ++r) {
+    EXPECT_TRUE(std::isfinite(delta[r])) << r;
+    // the TD error by hand from copies of the networks (double DQN)
+    const auto q = q_of(l->online(), batch.obs(r));
+    ASSERT_EQ(q.size(), 6u);
+    const auto q_next_online = q_of(l->online(), batch.next_obs(r));
+    const auto q_next_target = q_of(l->target(), batch.next_obs(r));
+    const auto pick = std::max_element(q_next_online.begin(), q_next_online.end()) - q_next_online.begin();
+    const float y = batch.reward()[r] + 0.99f * (1.0f - batch.terminated()[r]) * q_next_target[pick];
+    const float expected = q[static_cast<std::size_t>(batch.action(r)[0])] - y;
+    EXPECT_NEAR(delta[r], expected, 1e-5f * (1.0f + std::abs(expected))) << r;
+    const float a = act_once(*l, batch.obs(r));
+    EXPECT_EQ(a, static_cast<float>(std::max_element(q.begin(), q.end()) - q.begin()));
+  }
+  std::vector<float> wrong(401), action(1);
+  EXPECT_THROW(l->act(wrong, ActMode::greedy, action), std::invalid_argument);
+}
+
+TEST(DdqnImage, RejectsImageShapesThatDoNotFit) {
+  EnvSpec spec = image_spec();
+  spec.observation_shape = {10, 10, 3};  // 300 floats, the Box has 400
+  EXPECT_THROW(make(small(), 1, spec), std::invalid_argument);
+  spec.observation_shape = {20, 20};
+  EXPECT_THROW(make(small(), 1, spec), std::invalid_argument);
+  try {
+    make(small({{"conv_kernel", std::int64_t{11}}}), 1, image_spec());
+    FAIL() << "an 11x11 kernel was accepted on a 10x10 image";
+  } catch (const std::invalid_argument& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("ddqn-v1"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("conv_kernel"), std::string::npos) << msg;
+  }
+}
+
+TEST(DdqnImage, FewStepsReduceTheLossOnAFixedBatch) {
+  for (const char* optimizer : {"rmsprop", "adam"}) {
+    SCOPED_TRACE(optimizer);
+    // MinAtar's network (conv 16 3x3, dense 128) and a fixed batch; gamma 0 makes the
+    // target the reward, so the loss can only fall by fitting it
+    auto l = make({{"hidden", std::int64_t{128}}, {"gamma", 0.0}, {"optimizer", std::string(optimizer)},
+                   {"lr", 1e-3}},
+                  8, image_spec());
+    Batch batch = image_batch(32, 9);
+    for (int r = 0; r < 32; ++r) {
+      // a reward that depends on the image and the action
+      float lit = 0;
+      for (int p = 0; p < 25; ++p) lit += batch.obs(r)[static_cast<std::size_t>(p * 4)];
+      batch.reward()[r] = 0.3f * lit - 0.2f * batch.action(r)[0];
+    }
+    l->update(batch);
+    const double first = report_value(*l, "loss");
+    for (int k = 0; k < 60; ++k) l->update(batch);
+    report_value(*l, "loss");
+    l->update(batch);
+    const double last = report_value(*l, "loss");
+    EXPECT_TRUE(std::isfinite(first) && std::isfinite(last));
+    EXPECT_LT(last, 0.2 * first) << "first " << first << ", last " << last;
+    // the convolution learned too
+    auto fresh = make({{"hidden", std::int64_t{128}}, {"gamma", 0.0}, {"optimizer", std::string(optimizer)}}, 8,
+                      image_spec());
+    EXPECT_NE(std::vector<float>(l->online().conv().params().begin(), l->online().conv().params().end()),
+              std::vector<float>(fresh->online().conv().params().begin(), fresh->online().conv().params().end()));
+  }
+}
+
+TEST(DdqnImage, SaveLoadRoundTripContinuesIdentically) {
+  for (const char* optimizer : {"rmsprop", "adam"}) {
+    for (bool dueling : {true, false}) {
+      SCOPED_TRACE(std::string(optimizer) + (dueling ? " dueling" : " plain"));
+      const auto settings = small({{"optimizer", std::string(optimizer)}, {"dueling", dueling},
+                                   {"target_update", std::int64_t{3}}, {"grad_clip", 1.0}});
+      auto a = make(settings, 11, image_spec());
+      for (int k = 0; k < 4; ++k) a->update(image_batch(16, 100 + k));
+      auto b = make(settings, 999, image_spec());
+      ASSERT_NE(all_params(a->online()), all_params(b->online()));
+      const auto bytes = snapshot(*a);
+      b->load(ArchiveReader::parse(bytes));
+      EXPECT_EQ(snapshot(*b), bytes);
+      EXPECT_EQ(all_params(b->online()), all_params(a->online()));
+      EXPECT_EQ(all_params(b->target()), all_params(a->target()));
+      for (int k = 0; k < 4; ++k) {
+        const Batch batch = image_batch(16, 200 + k);
+        a->update(batch);
+        b->update(batch);
+        std::vector<float> ta(16), tb(16);
+        a->td_error(batch, ta);
+        b->td_error(batch, tb);
+        EXPECT_EQ(ta, tb);
+        EXPECT_EQ(act_once(*a, batch.obs(0)), act_once(*b, batch.obs(0)));
+      }
+      EXPECT_EQ(snapshot(*a), snapshot(*b));
+    }
+  }
+}
+
+TEST(DdqnImage, LoadRejectsTheOtherTrunkOrAnotherConvolution) {
+  auto conv = make(small(), 1, image_spec());
+  auto dense = make(small(), 1, discrete_spec(400, 6));
+  try {
+    dense->load(ArchiveReader::parse(snapshot(*conv)));
+    FAIL() << "a conv checkpoint loaded into a dense learner";
+  } catch (const ArchiveError& e) {
+    EXPECT_NE(std::string(e.what()).find("conv trunk"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(conv->load(ArchiveReader::parse(snapshot(*dense))), ArchiveError);
+  auto more_filters = make(small({{"conv_filters", std::int64_t{8}}}), 1, image_spec());
+  try {
+    more_filters->load(ArchiveReader::parse(snapshot(*conv)));
+    FAIL() << "a 16-filter checkpoint loaded into an 8-filter learner";
+  } catch (const ArchiveError& e) {
+    EXPECT_NE(std::string(e.what()).find("10x10x4 -> 16 3x3/1"), std::string::npos) << e.what();
+  }
+}
+
+// A dense checkpoint written before the conv trunk existed (no "trunk" entry) still loads.
+TEST(DdqnImage, DenseCheckpointsWithoutATrunkEntryStillLoad) {
+  auto a = make(small(), 2);
+  a->update(random_batch(8, 1));
+  ArchiveWriter w;
+  a->save(w);
+  const ArchiveReader full = ArchiveReader::from(w);
+  ASSERT_EQ(full.get_string("trunk"), "dense");
+
+  // the same checkpoint in the earlier layout: every entry but "trunk"
+  ArchiveWriter stripped;
+  stripped.put_string("optimizer", full.get_string("optimizer"));
+  stripped.put_string("head", full.get_string("head"));
+  a->online().save(stripped, "online");
+  a->target().save(stripped, "target");
+  for (int i = 0; i < a->online().num_groups(); ++i) {
+    const std::string name = std::string("optimizer_state/") + a->online().group_name(i);
+    const ArchiveReader r = full.scope(name);
+    ArchiveWriter out = stripped.scope(name);
+    for (const char* key : {"square_avg", "grad_avg", "momentum"}) out.put_floats(key, r.get_float_vector(key));
+  }
+  stripped.put_u64("updates", full.get_u64("updates"));
+  stripped.put_doubles("average_sums", full.get_double_vector("average_sums"));
+  std::uint64_t counts[2];
+  full.get_u64s("average_counts", counts);
+  stripped.put_u64s("average_counts", counts);
+  const ArchiveReader old = ArchiveReader::from(stripped);
+  ASSERT_FALSE(old.has("trunk"));
+
+  auto c = make(small(), 77);
+  c->load(old);
+  EXPECT_EQ(snapshot(*c), snapshot(*a));
+  // and a conv learner refuses it
+  auto conv = make(small({{"conv_kernel", std::int64_t{2}}}), 1, image_spec(2, 2, 1, kActions));
+  EXPECT_THROW(conv->load(old), ArchiveError);
+}
+
 #ifdef DDQN_COUNT_ALLOCS
 TEST(Ddqn, WarmUpdatesActsAndTdErrorsDoNotAllocate) {
   for (const char* optimizer : {"rmsprop", "adam"}) {
     for (bool dueling : {true, false}) {
-      SCOPED_TRACE(std::string(optimizer) + (dueling ? " dueling" : " plain"));
+     for (bool image : {false, true}) {
+      SCOPED_TRACE(std::string(optimizer) + (dueling ? " dueling" : " plain") + (image ? " conv" : ""));
       auto l = make(small({{"optimizer", std::string(optimizer)}, {"dueling", dueling},
                            {"target_update", std::int64_t{1}}, {"grad_clip", 0.5}}),
-                    1);
-      const Batch batch = random_batch(32, 3);
+                    1, image ? image_spec() : discrete_spec());
+      const Batch batch = image ? image_batch(32, 3) : random_batch(32, 3);
       std::vector<float> delta(32), action(1);
-      const std::vector<float> obs{0.1f, 0.2f, 0.3f, 0.4f};
+      const std::vector<float> obs(batch.obs(5).begin(), batch.obs(5).end());
       // warm up every path once
       for (int k = 0; k < 2; ++k) {
         l->update(batch);
@@ -552,6 +801,7 @@ TEST(Ddqn, WarmUpdatesActsAndTdErrorsDoNotAllocate) {
       }
       g_counting = false;
       EXPECT_EQ(g_allocs.load(), 0);
+     }
     }
   }
 }

@@ -23,6 +23,20 @@ void check_spec(const EnvSpec& spec) {
   if (!spec.observation.is_box() || spec.observation.dim() == 0)
     throw std::invalid_argument(where + "needs a Box observation space with at least one dimension, got " +
                                 spec.observation.describe());
+  const auto& image = spec.observation_shape;
+  if (!image.empty()) {
+    std::size_t product = 1;
+    for (std::size_t d : image) product *= d;
+    if (image.size() != 3 || product != spec.observation.dim())
+      throw std::invalid_argument(where + "an image observation shape must be (height, width, channels) and "
+                                  "multiply to the observation's " + std::to_string(spec.observation.dim()) +
+                                  " floats");
+  }
+}
+
+// The image shape of the observation as ints; empty for a plain vector.
+std::vector<int> image_shape(const EnvSpec& spec) {
+  return std::vector<int>(spec.observation_shape.begin(), spec.observation_shape.end());
 }
 
 // Index of the largest of n values; the lowest index wins a tie.
@@ -50,6 +64,14 @@ ParamSchema make_schema() {
   s.add_int("head_hidden", 0, "units of one ReLU layer inside each head (value, advantage or Q); 0: linear heads")
       .range(0, 8192);
   s.add_bool("dueling", true, "dueling head Q = V + A - mean(A); false: one linear head gives Q directly");
+  s.add_int("conv_filters", 16,
+            "image observations only (the env gives an observation shape): filters of the ReLU convolution "
+            "in front of the trunk (MinAtar's DQN has 16)")
+      .range(1, 1024);
+  s.add_int("conv_kernel", 3, "image observations only: the convolution's kernel is conv_kernel x conv_kernel "
+                              "pixels, 'valid' padding (no pixel outside the image)")
+      .range(1, 64);
+  s.add_int("conv_stride", 1, "image observations only: pixels between neighbouring kernel positions").range(1, 64);
   s.add_bool("double", true, "double DQN target: the online network picks a', the target network scores it; "
                              "false: max over the target network");
   s.add_real("gamma", 0.99, "discount factor").range(0.0, 1.0);
@@ -78,6 +100,9 @@ Config config_from_params(const Params& p) {
   c.layers = static_cast<int>(p.get_int("layers"));
   c.head_hidden = static_cast<int>(p.get_int("head_hidden"));
   c.dueling = p.get_bool("dueling");
+  c.conv_filters = static_cast<int>(p.get_int("conv_filters"));
+  c.conv_kernel = static_cast<int>(p.get_int("conv_kernel"));
+  c.conv_stride = static_cast<int>(p.get_int("conv_stride"));
   c.double_q = p.get_bool("double");
   c.gamma = static_cast<float>(p.get_real("gamma"));
   c.lr = static_cast<float>(p.get_real("lr"));
@@ -143,12 +168,22 @@ Ddqn::Ddqn(const Config& config, const LearnerContext& ctx) : config_(config) {
                             .hidden = config_.hidden,
                             .layers = config_.layers,
                             .head_hidden = config_.head_hidden,
-                            .dueling = config_.dueling};
+                            .dueling = config_.dueling,
+                            .image_shape = image_shape(ctx.spec),
+                            .conv_filters = config_.conv_filters,
+                            .conv_kernel = config_.conv_kernel,
+                            .conv_stride = config_.conv_stride};
+  const int height = shape.image_shape.empty() ? 0 : shape.image_shape[0];
+  const int width = shape.image_shape.empty() ? 0 : shape.image_shape[1];
+  if (!shape.image_shape.empty() && (config_.conv_kernel > height || config_.conv_kernel > width))
+    throw std::invalid_argument(std::string(kComponentId) + ": conv_kernel " + std::to_string(config_.conv_kernel) +
+                                " does not fit in the " + std::to_string(height) + "x" + std::to_string(width) +
+                                " observation image");
   online_ = QNetwork(shape);
   online_.init(ctx.rng.derive("init"));
   target_ = QNetwork(shape);
   target_.copy_from(online_);
-  for (int i = 0; i < online_.num_blocks(); ++i) optimizers_.emplace_back(online_.block(i).num_params(), config_);
+  for (int i = 0; i < online_.num_groups(); ++i) optimizers_.emplace_back(online_.group_params(i).size(), config_);
 }
 
 // ---- acting -------------------------------------------------------------------------
@@ -245,20 +280,20 @@ void Ddqn::update(const Batch& batch) {
   }
   online_.backward(dq_.data());
 
-  // optional clipping of the global gradient norm, then one step per block
+  // optional clipping of the global gradient norm, then one step per parameter group
   if (config_.grad_clip > 0.0f) {
     double sq = 0;
-    for (int i = 0; i < online_.num_blocks(); ++i)
-      for (float g : online_.block(i).grads()) sq += static_cast<double>(g) * g;
+    for (int i = 0; i < online_.num_groups(); ++i)
+      for (float g : online_.group_grads(i)) sq += static_cast<double>(g) * g;
     const double norm = std::sqrt(sq);
     if (norm > config_.grad_clip) {
       const auto scale = static_cast<float>(config_.grad_clip / norm);
-      for (int i = 0; i < online_.num_blocks(); ++i)
-        for (float& g : online_.block(i).grads()) g *= scale;
+      for (int i = 0; i < online_.num_groups(); ++i)
+        for (float& g : online_.group_grads(i)) g *= scale;
     }
   }
-  for (int i = 0; i < online_.num_blocks(); ++i)
-    optimizers_[static_cast<std::size_t>(i)].step(online_.block(i).params(), online_.block(i).grads());
+  for (int i = 0; i < online_.num_groups(); ++i)
+    optimizers_[static_cast<std::size_t>(i)].step(online_.group_params(i), online_.group_grads(i));
 
   loss_.add(loss / rows);
   q_mean_.add(q_sum / rows);
@@ -294,10 +329,11 @@ void Ddqn::report(Metrics& out) {
 void Ddqn::save(ArchiveWriter& out) const {
   out.put_string("optimizer", optimizer_name(config_.optimizer));
   out.put_string("head", config_.dueling ? "dueling" : "plain");
+  out.put_string("trunk", online_.has_conv() ? "conv" : "dense");
   online_.save(out, "online");
   target_.save(out, "target");
-  for (int i = 0; i < online_.num_blocks(); ++i)
-    optimizers_[static_cast<std::size_t>(i)].save(out, std::string("optimizer_state/") + online_.block_name(i));
+  for (int i = 0; i < online_.num_groups(); ++i)
+    optimizers_[static_cast<std::size_t>(i)].save(out, std::string("optimizer_state/") + online_.group_name(i));
   out.put_u64("updates", updates_);
   const double sums[2] = {loss_.sum(), q_mean_.sum()};
   const std::uint64_t counts[2] = {static_cast<std::uint64_t>(loss_.count()),
@@ -317,10 +353,19 @@ void Ddqn::load(const ArchiveReader& in) {
     throw ArchiveError(std::string(kComponentId) + ": checkpoint was saved with a " + head +
                        " head, this learner has a " + mine + " head (dueling = " +
                        (config_.dueling ? "true" : "false") + ")");
+  // checkpoints from before the convolution have no "trunk": they are dense
+  const std::string trunk = in.has("trunk") ? in.get_string("trunk") : "dense";
+  const char* my_trunk = online_.has_conv() ? "conv" : "dense";
+  if (trunk != my_trunk)
+    throw ArchiveError(std::string(kComponentId) + ": checkpoint was saved with a " + trunk +
+                       " trunk, this learner has a " + my_trunk + " trunk (" +
+                       (online_.has_conv() ? "the env gives an image observation shape"
+                                           : "the env gives no image observation shape") +
+                       ")");
   online_.load(in, "online");
   target_.load(in, "target");
-  for (int i = 0; i < online_.num_blocks(); ++i)
-    optimizers_[static_cast<std::size_t>(i)].load(in, std::string("optimizer_state/") + online_.block_name(i));
+  for (int i = 0; i < online_.num_groups(); ++i)
+    optimizers_[static_cast<std::size_t>(i)].load(in, std::string("optimizer_state/") + online_.group_name(i));
   updates_ = in.get_u64("updates");
   double sums[2];
   std::uint64_t counts[2];

@@ -1,5 +1,6 @@
-// ddqn-v1: dueling double DQN over dense layers for Discrete action spaces, with
-// Dopamine's DQN settings as defaults (Huber loss, centred RMSProp, periodic target copies).
+// ddqn-v1: dueling double DQN for Discrete action spaces, over dense layers (with a
+// convolution in front for image observations), with Dopamine's DQN settings as defaults
+// (Huber loss, centred RMSProp, periodic target copies).
 #pragma once
 
 #include <cstdint>
@@ -26,6 +27,9 @@ struct Config {
   int layers = 1;
   int head_hidden = 0;
   bool dueling = true;
+  int conv_filters = 16;  // image observations only: the convolution in front of the trunk
+  int conv_kernel = 3;
+  int conv_stride = 1;
   bool double_q = true;
   float gamma = 0.99f;
   float lr = 2.5e-4f;
@@ -45,8 +49,8 @@ ParamSchema make_schema();
 // Reads a Config from parameters that went through the schema.
 Config config_from_params(const Params& params);
 
-// The factory registered for ddqn-v1; throws std::invalid_argument for a Box action space
-// or an observation space it cannot read.
+// The factory registered for ddqn-v1; throws std::invalid_argument for a Box action space,
+// an observation space it cannot read, or an image too small for the convolution.
 std::unique_ptr<Learner> make_learner(const Params& params, const LearnerContext& ctx);
 
 // One optimiser over one network block: Adam or RMSProp, as the config says.
@@ -70,7 +74,8 @@ class BlockOptimizer {
 
 class Ddqn final : public Learner {
  public:
-  // Builds the online network from the context's RNG stream and its target as a copy.
+  // Builds the online network from the context's RNG stream and its target as a copy;
+  // with ctx.spec.observation_shape set, both start with a convolution.
   Ddqn(const Config& config, const LearnerContext& ctx);
   Ddqn(const Ddqn&) = delete;
   Ddqn& operator=(const Ddqn&) = delete;
@@ -88,7 +93,8 @@ class Ddqn final : public Learner {
   void report(Metrics& out) override;
   // Writes both networks, optimiser state, the update counter and the metric averages.
   void save(ArchiveWriter& out) const override;
-  // Restores everything save() wrote; throws ArchiveError on a mismatch of head or optimiser.
+  // Restores everything save() wrote; throws ArchiveError on a mismatch of trunk (conv or
+  // dense), head, optimiser or sizes.
   void load(const ArchiveReader& in) override;
 
   // Read access for tests and diagnostics.
@@ -108,7 +114,7 @@ class Ddqn final : public Learner {
   Config config_;
   int obs_dim_ = 0, num_actions_ = 0;
   QNetwork online_, target_;
-  std::vector<BlockOptimizer> optimizers_;  // one per block of online_
+  std::vector<BlockOptimizer> optimizers_;  // one per parameter group of online_
   std::uint64_t updates_ = 0;
   RunningAverage loss_, q_mean_;
 

@@ -5,6 +5,6 @@
 
 XPLORE_PLUGIN("ddqn", "1.0.0", registry) {
   registry.add_learner(xplore::ddqn::kComponentId,
-                       "Dueling double DQN over dense layers for Discrete actions (Huber loss, RMSProp or Adam)",
+                       "Dueling double DQN for Discrete actions, dense or with a conv trunk for image observations (Huber loss, RMSProp or Adam)",
                        xplore::ddqn::make_schema(), &xplore::ddqn::make_learner);
 }
