@@ -55,6 +55,7 @@ commands:
                           H.264 video (needs ffmpeg), a GIF, or a PNG strip of --frames
                           frames; --policy also takes an explorer's policy (qx) or random
   sweep SWEEP.toml [--jobs N] [--backend local|slurm] [--sbatch OPTION]... [--output DIR]
+         [--seeds 1,2] [--set SECTION.KEY=VALUE]...
                           every run of a sweep (variants x grid x seeds, see sweep.h):
                           N local processes at once (default: one per core), or one
                           Slurm job array; submitting again skips done runs and resumes
@@ -94,7 +95,7 @@ CommandLine parse(int argc, char** argv) {
     else if (a == "--sbatch") cl.sbatch_args.push_back(value("--sbatch"));
     else if (a == "-o" || a == "--x" || a == "--y" || a == "--smooth" || a == "--milestones" || a == "--policy" ||
              a == "--episodes" || a == "--steps" || a == "--size" || a == "--fps" || a == "--every" || a == "--frames" ||
-             a == "--jobs" || a == "--backend" || a == "--output")
+             a == "--jobs" || a == "--backend" || a == "--output" || a == "--seeds")
       cl.options[a] = value(a.c_str());
     else if (a == "-h" || a == "--help") cl.command = "help";
     else if (a.rfind("--gtest", 0) == 0) cl.passthrough.push_back(a);
@@ -287,31 +288,57 @@ int sweep_run_one(const Sweep& sweep, std::size_t index, const CommandLine& cl) 
   return code;
 }
 
+// --output, --seeds and --set of a sweep command.
+SweepOverrides sweep_overrides(const CommandLine& cl) {
+  SweepOverrides o;
+  if (cl.options.count("--output")) o.output = cl.options.at("--output");
+  if (cl.options.count("--seeds")) {
+    std::stringstream list(cl.options.at("--seeds"));
+    for (std::string item; std::getline(list, item, ',');) {
+      std::size_t used = 0;
+      long long seed = -1;
+      try {
+        seed = std::stoll(item, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || used != item.size() || seed < 0)
+        throw std::invalid_argument("--seeds expects a list like 1,2,3, got '" + cl.options.at("--seeds") + "'");
+      o.seeds.push_back(seed);
+    }
+  }
+  o.settings = cl.overrides;
+  return o;
+}
+
 // The sweep a command names: a sweep file, or a sweep folder (which records its file).
-Sweep sweep_named(const fs::path& path) {
+Sweep sweep_named(const fs::path& path, const SweepOverrides& overrides) {
   if (fs::is_directory(path)) {
     std::ifstream in(path / "sweep_file");
     std::string file;
     if (!std::getline(in, file)) throw ManifestError(path.string() + ": not a sweep folder (no sweep_file)");
     fs::path dir = fs::absolute(path).lexically_normal();
     if (dir.filename().empty()) dir = dir.parent_path();  // a trailing '/'
-    return load_sweep(file, dir.parent_path());  // wherever the folder is now
+    SweepOverrides o = overrides;
+    o.output = dir.parent_path();  // wherever the folder is now
+    return load_sweep(file, o);
   }
-  return load_sweep(path);
+  return load_sweep(path, overrides);
 }
 
 int cmd_sweep(const CommandLine& cl) {
   const char* usage = "usage: xplore sweep SWEEP.toml [--jobs N] [--backend local|slurm] [--sbatch OPTION]... [--output DIR]\n"
+                      "                    [--seeds 1,2] [--set SECTION.KEY=VALUE]...\n"
                       "       xplore sweep status SWEEP.toml|SWEEP_DIR\n"
                       "       xplore sweep run-one SWEEP.toml INDEX\n";
   const auto& p = cl.positional;
   try {
     if (p.size() == 2 && p[0] == "status") {
-      print_sweep_table(sweep_named(p[1]));
+      print_sweep_table(sweep_named(p[1], sweep_overrides(cl)));
       return 0;
     }
     if (p.size() == 3 && p[0] == "run-one") {
-      const Sweep sweep = load_sweep(p[1], cl.options.count("--output") ? fs::path(cl.options.at("--output")) : fs::path());
+      const Sweep sweep = load_sweep(p[1], sweep_overrides(cl));
       const int index = std::stoi(p[2]);
       if (index < 0 || static_cast<std::size_t>(index) >= sweep.runs.size())
         throw std::invalid_argument("run index " + p[2] + " is outside 0.." + std::to_string(sweep.runs.size() - 1));
@@ -321,14 +348,16 @@ int cmd_sweep(const CommandLine& cl) {
       std::fprintf(stderr, "%s", usage);
       return kExitUsage;
     }
-    const Sweep sweep = load_sweep(p[0], cl.options.count("--output") ? fs::path(cl.options.at("--output")) : fs::path());
+    const Sweep sweep = load_sweep(p[0], sweep_overrides(cl));
     // every run's manifest must load before any starts
     for (const auto& r : sweep.runs) load_manifest(sweep.base, r.overrides);
     fs::create_directories(sweep.dir);
     std::ofstream(sweep.dir / "sweep_file") << fs::absolute(sweep.file).string() << "\n";
     SweepOptions o;
     o.xplore = fs::read_symlink("/proc/self/exe");
-    o.plugin_paths = cl.plugin_paths;
+    for (const auto& path : cl.plugin_paths) o.run_args.insert(o.run_args.end(), {"--plugin-path", fs::absolute(path).string()});
+    for (const auto& set : cl.overrides) o.run_args.insert(o.run_args.end(), {"--set", set});
+    if (cl.options.count("--seeds")) o.run_args.insert(o.run_args.end(), {"--seeds", cl.options.at("--seeds")});
     o.sbatch_args = cl.sbatch_args;
     const std::string backend = cl.options.count("--backend") ? cl.options.at("--backend") : "local";
     if (backend == "slurm") return submit_slurm(sweep, o);

@@ -95,7 +95,7 @@ const toml::table& table_at(const toml::table& parent, const std::string& key, c
 
 }  // namespace
 
-Sweep load_sweep(const fs::path& file, const fs::path& output_override) {
+Sweep load_sweep(const fs::path& file, const SweepOverrides& cli) {
   toml::table root;
   try {
     root = toml::parse_file(file.string());
@@ -106,11 +106,11 @@ Sweep load_sweep(const fs::path& file, const fs::path& output_override) {
   }
   if (!root.contains("sweep")) throw ManifestError(file.string() + ": not a sweep file (no [sweep] table)");
   const toml::table& sw = table_at(root, "sweep", "'sweep'");
-  const std::vector<std::string> known = {"name", "base", "output", "seeds", "variants", "grid"};
+  const std::vector<std::string> known = {"name", "base", "output", "seeds", "variants", "axes", "grid"};
   for (auto&& [k, v] : sw)
     if (std::find(known.begin(), known.end(), std::string(k.str())) == known.end())
       throw ManifestError(at(k.source()) + "unknown key 'sweep." + std::string(k.str()) +
-                          "' (a sweep has name, base, output, seeds, variants and grid)");
+                          "' (a sweep has name, base, output, seeds, variants, axes and grid)");
 
   Sweep s;
   s.file = file;
@@ -127,7 +127,7 @@ Sweep load_sweep(const fs::path& file, const fs::path& output_override) {
   const std::string base = string_key("base", "");
   s.base = base.empty() ? fs::absolute(file) : here / base;
   if (!fs::exists(s.base)) throw ManifestError(at(sw.get("base")->source()) + "base manifest " + s.base.string() + " not found");
-  const fs::path output = output_override.empty() ? fs::path(string_key("output", "runs")) : output_override;
+  const fs::path output = cli.output.empty() ? fs::path(string_key("output", "runs")) : cli.output;
   s.dir = (output.is_absolute() ? output : here / output) / s.name;
 
   std::vector<std::int64_t> seeds;
@@ -141,15 +141,30 @@ Sweep load_sweep(const fs::path& file, const fs::path& output_override) {
   } else {
     seeds = {1};
   }
+  if (!cli.seeds.empty()) seeds = cli.seeds;
 
-  std::vector<Choice> choices;  // variants, then crossed with the grid
-  if (sw.contains("variants")) {
-    for (auto&& [k, v] : table_at(sw, "variants", "sweep.variants")) {
-      if (!v.is_table()) throw ManifestError(at(v.source()) + "sweep.variants." + std::string(k.str()) + " must be a table of overrides");
-      choices.push_back({label_part(std::string(k.str())), overrides_of(*v.as_table())});
+  // the variants, then each named axis, then the grid: every combination
+  std::vector<Choice> choices = {{"", {}}};
+  auto cross_axis = [&](const toml::table& axis, const std::string& where) {
+    std::vector<Choice> crossed;
+    for (const Choice& c : choices)
+      for (auto&& [k, v] : axis) {
+        if (!v.is_table()) throw ManifestError(at(v.source()) + where + "." + std::string(k.str()) + " must be a table of overrides");
+        Choice d = c;
+        if (!d.label.empty()) d.label += '_';
+        d.label += label_part(std::string(k.str()));
+        for (auto& o : overrides_of(*v.as_table())) d.overrides.push_back(std::move(o));
+        crossed.push_back(std::move(d));
+      }
+    if (!crossed.empty()) choices = std::move(crossed);
+  };
+  if (sw.contains("variants")) cross_axis(table_at(sw, "variants", "sweep.variants"), "sweep.variants");
+  if (sw.contains("axes"))
+    for (auto&& [name, axis] : table_at(sw, "axes", "sweep.axes")) {
+      const std::string where = "sweep.axes." + std::string(name.str());
+      if (!axis.is_table()) throw ManifestError(at(axis.source()) + where + " must be a table of named override sets");
+      cross_axis(*axis.as_table(), where);
     }
-  }
-  if (choices.empty()) choices.push_back({"", {}});
   if (sw.contains("grid")) {
     for (auto&& [k, v] : table_at(sw, "grid", "sweep.grid")) {
       const std::string key(k.str());
@@ -178,6 +193,7 @@ Sweep load_sweep(const fs::path& file, const fs::path& output_override) {
       r.label = label;
       r.seed = seed;
       r.overrides = c.overrides;
+      r.overrides.insert(r.overrides.end(), cli.settings.begin(), cli.settings.end());
       r.overrides.push_back("run.output=" + quoted(s.dir.string()));
       r.overrides.push_back("run.name=" + quoted(label));
       r.overrides.push_back("run.seed=" + std::to_string(seed));

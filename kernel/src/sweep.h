@@ -9,6 +9,8 @@
 //   [sweep.variants.qxplore]         # optional: named sets of overrides, --set style
 //   explorer = { id = "qxplore-v1", ratio_q = 0.75 }   # a whole section, or
 //   "trainer.total_steps" = 30000                         # one key
+//   [sweep.axes.task.cheetah]        # optional: more named axes, crossed with the variants
+//   "env.id" = "mujoco/SparseHalfCheetah-v1"            # (labels join: variant_axis..._grid)
 //   [sweep.grid]                     # optional: every combination of these values
 //   "learner.lr" = [1e-3, 3e-4]
 #pragma once
@@ -38,9 +40,15 @@ struct Sweep {
   std::vector<SweepRun> runs;  // variants x grid x seeds, in that order
 };
 
+// What the command line changes in a sweep: all optional.
+struct SweepOverrides {
+  std::filesystem::path output;         // in place of sweep.output (the sweep folder's parent)
+  std::vector<std::int64_t> seeds;      // in place of sweep.seeds
+  std::vector<std::string> settings;    // --set overrides for every run, after the variants'
+};
+
 // Reads a sweep file; errors (ManifestError) name file:line:column and what was expected.
-// A non-empty `output` takes the place of sweep.output (the sweep folder's parent).
-Sweep load_sweep(const std::filesystem::path& file, const std::filesystem::path& output = {});
+Sweep load_sweep(const std::filesystem::path& file, const SweepOverrides& overrides = {});
 
 enum class RunState { pending, running, interrupted, failed, done };
 const char* to_string(RunState s);

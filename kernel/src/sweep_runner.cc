@@ -21,10 +21,7 @@ namespace {
 std::vector<std::string> run_one_args(const Sweep& sweep, const SweepOptions& o, const std::string& index) {
   std::vector<std::string> args = {o.xplore.string(), "sweep", "run-one", fs::absolute(sweep.file).string(), index,
                                    "--output", fs::absolute(sweep.dir.parent_path()).string()};
-  for (const auto& p : o.plugin_paths) {
-    args.push_back("--plugin-path");
-    args.push_back(fs::absolute(p).string());
-  }
+  args.insert(args.end(), o.run_args.begin(), o.run_args.end());
   return args;
 }
 

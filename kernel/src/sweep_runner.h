@@ -13,7 +13,7 @@ namespace xplore::kernel {
 struct SweepOptions {
   int jobs = 1;                            // local: runs at once
   std::filesystem::path xplore;            // the program each run is (this one)
-  std::vector<std::string> plugin_paths;   // passed on to every run
+  std::vector<std::string> run_args;       // passed on to every run (--plugin-path, --set, --seeds)
   std::vector<std::string> sbatch_args;    // slurm: extra sbatch options (--partition=..)
 };
 

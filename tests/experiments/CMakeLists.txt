@@ -14,3 +14,16 @@ foreach(manifest ${ci_manifests})
             --set run.output=${CMAKE_CURRENT_BINARY_DIR}/runs)
   set_tests_properties(experiment.${test_name} PROPERTIES LABELS experiment TIMEOUT 600)
 endforeach()
+
+# every paper sweep (experiments/paper/*.toml with a [sweep] table) at a tiny budget
+file(GLOB paper_sweeps CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/experiments/paper/*.toml)
+foreach(sweep ${paper_sweeps})
+  file(READ ${sweep} text)
+  if(NOT text MATCHES "\n\\[sweep\\]" OR NOT TARGET mujoco)
+    continue()
+  endif()
+  get_filename_component(name ${sweep} NAME_WE)
+  add_test(NAME experiment.paper_${name}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/paper_sweep.sh $<TARGET_FILE:xplore> ${sweep} ${CMAKE_CURRENT_BINARY_DIR}/paper_${name})
+  set_tests_properties(experiment.paper_${name} PROPERTIES LABELS experiment TIMEOUT 600)
+endforeach()
