@@ -3,14 +3,17 @@
 //
 // The peak is what one thread gets from independent chains of fused multiply-adds on the
 // widest vectors the build targets (-march=native: AVX-512 where the CPU has it, else
-// AVX2+FMA, else scalar fma), in FLOP per CPU second (an FMA is 2 FLOP). report_flops
+// AVX2+FMA; SSE2 multiply-adds or scalar code without FMA), in FLOP per CPU second (an
+// FMA is 2 FLOP). report_flops
 // divides a benchmark's FLOP by the CPU time of its loop too, so the figures compare like
 // for like on a machine that other work shares.
 #pragma once
 
 #include <benchmark/benchmark.h>
-#include <immintrin.h>
 #include <time.h>
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
 
 #include <algorithm>
 #include <cmath>
@@ -22,7 +25,7 @@ namespace xplore::bench {
 struct FmaPeak {
   double flops_per_s = 0;  // FLOP per CPU second on one thread
   int lanes = 1;           // floats per vector FMA
-  const char* isa = "";    // "avx512", "avx2" or "scalar"
+  const char* isa = "";    // "avx512", "avx2", "sse2" or "scalar"
 };
 
 namespace detail {
@@ -33,11 +36,10 @@ inline double thread_cpu_seconds() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-// 16 independent chains: more than latency (4 cycles) x FMA pipes (2) on current cores,
-// and within the 32 (AVX-512) or 16 (AVX2) vector registers
+#if defined(__AVX512F__) && (defined(__x86_64__) || defined(__i386__))
+// independent chains: more than FMA latency (4 cycles) x FMA pipes (2) on current
+// cores, and with the two constants within the vector registers (32 here, 16 with AVX2)
 constexpr int kChains = 16;
-
-#if defined(__AVX512F__)
 constexpr int kLanes = 16;
 constexpr const char* kIsa = "avx512";
 using Vec = __m512;
@@ -51,7 +53,8 @@ inline float vsum(Vec a) {  // not _mm512_reduce_add_ps: GCC 12 warns inside it
   for (float x : v) s += x;
   return s;
 }
-#elif defined(__FMA__) && defined(__AVX__)
+#elif defined(__FMA__) && defined(__AVX__) && (defined(__x86_64__) || defined(__i386__))
+constexpr int kChains = 12;
 constexpr int kLanes = 8;
 constexpr const char* kIsa = "avx2";
 using Vec = __m256;
@@ -65,12 +68,27 @@ inline float vsum(Vec a) {
   for (float x : v) s += x;
   return s;
 }
+#elif defined(__SSE2__) && (defined(__x86_64__) || defined(__i386__))
+// no FMA: a multiply and an add (still 2 FLOP), as Eigen's SSE kernels do
+constexpr int kChains = 12;
+constexpr int kLanes = 4;
+constexpr const char* kIsa = "sse2";
+using Vec = __m128;
+inline Vec vset(float x) { return _mm_set1_ps(x); }
+inline Vec vfma(Vec a, Vec b, Vec c) { return _mm_add_ps(_mm_mul_ps(a, b), c); }
+inline Vec vadd(Vec a, Vec b) { return _mm_add_ps(a, b); }
+inline float vsum(Vec a) {
+  alignas(16) float v[4];
+  _mm_store_ps(v, a);
+  return v[0] + v[1] + v[2] + v[3];
+}
 #else
+constexpr int kChains = 12;
 constexpr int kLanes = 1;
 constexpr const char* kIsa = "scalar";
 using Vec = float;
 inline Vec vset(float x) { return x; }
-inline Vec vfma(Vec a, Vec b, Vec c) { return std::fma(a, b, c); }
+inline Vec vfma(Vec a, Vec b, Vec c) { return a * b + c; }  // std::fma would be a library call
 inline Vec vadd(Vec a, Vec b) { return a + b; }
 inline float vsum(Vec a) { return a; }
 #endif

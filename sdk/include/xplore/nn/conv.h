@@ -78,8 +78,8 @@ class Conv2d {
   std::span<const float> grads() const { return grads_; }
   // The filters (filters rows of kernel*kernel*channels, row-major) and the biases
   // (filters), as views into params().
-  std::span<float> weight() { return {params_.data(), weight_size()}; }
-  std::span<float> bias() { return {params_.data() + weight_size(), static_cast<std::size_t>(shape_.filters)}; }
+  std::span<float> weight() { return std::span<float>(params_).first(params_.empty() ? 0 : weight_size()); }
+  std::span<float> bias() { return std::span<float>(params_).subspan(params_.empty() ? 0 : weight_size()); }
 
   // Forward for `rows` images (rows x input_dim); returns rows x output_dim, valid until
   // the next forward. Keeps what backward needs (not `x` itself).
