@@ -1,6 +1,13 @@
 // Factory calls with error mapping.
 #include "components.h"
 
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <cstdlib>
+#include <mutex>
+#include <thread>
+
 namespace xplore::kernel {
 
 std::string describe(const ComponentRef& ref) {
@@ -10,10 +17,44 @@ std::string describe(const ComponentRef& ref) {
 
 namespace {
 
+double factory_timeout_s = 120;
+
+// Ends the process if not cancelled (destroyed) within the factory timeout.
+class Watchdog {
+ public:
+  explicit Watchdog(std::string what) : what_(std::move(what)), thread_([this] { watch(); }) {}
+  ~Watchdog() {
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      done_ = true;
+    }
+    cv_.notify_one();
+    thread_.join();
+  }
+
+ private:
+  void watch() {
+    std::unique_lock<std::mutex> lock(m_);
+    if (cv_.wait_for(lock, std::chrono::duration<double>(factory_timeout_s), [this] { return done_; })) return;
+    std::fprintf(stderr, "error: %s: the factory did not return within %g s (run.factory_timeout_s); stopping\n",
+                 what_.c_str(), factory_timeout_s);
+    std::fflush(stderr);
+    std::_Exit(1);
+  }
+  std::string what_;
+  std::mutex m_;
+  std::condition_variable cv_;
+  bool done_ = false;
+  std::thread thread_;
+};
+
 template <typename F>
 auto call_factory(const ComponentRef& ref, const Params& params, F&& f) {
   try {
-    auto made = f();
+    auto made = [&] {
+      Watchdog watchdog(describe(ref));
+      return f();
+    }();
     if (!made) throw ComponentError(describe(ref) + ": factory returned nothing");
     return hold_library(std::move(made), ref.plugin);
   } catch (const ParamError& e) {
@@ -33,6 +74,8 @@ auto call_factory(const ComponentRef& ref, const Params& params, F&& f) {
 }
 
 }  // namespace
+
+void set_factory_timeout(double seconds) { factory_timeout_s = seconds; }
 
 std::shared_ptr<Env> make_env(const ComponentRef& ref, const Params& params, const EnvContext& ctx) {
   return call_factory(ref, params, [&] { return ref.entry->make_env(params, ctx); });

@@ -34,6 +34,11 @@ std::shared_ptr<T> hold_library(std::unique_ptr<T> object, std::shared_ptr<const
 // "plugin 'classic' (/path/xplore_classic.so), env 'classic/Pendulum-v1'"
 std::string describe(const ComponentRef& ref);
 
+// Factories that have not returned after this many seconds stop the kernel with an error
+// naming the component (a plugin that hangs cannot be interrupted safely; nothing has been
+// written when factories run). Set from [run] factory_timeout_s.
+void set_factory_timeout(double seconds);
+
 // Calls a factory; a ParamError becomes a ManifestError at the key's manifest location,
 // any other exception a ComponentError naming plugin and component.
 std::shared_ptr<Env> make_env(const ComponentRef& ref, const Params& params, const EnvContext& ctx);

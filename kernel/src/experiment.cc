@@ -12,6 +12,9 @@ ParamSchema run_schema() {
   s.add_int("seed", 0, "run seed; every random stream derives from it by name").range(0, 9.0e18);
   s.add_int("threads", 0, "thread budget for every component (0 = all cores)").range(0, 1024);
   s.add_string("output", "runs", "folder that holds run folders, relative to the manifest");
+  s.add_real("factory_timeout_s", 120, "a plugin factory that has not returned after this many seconds stops the kernel "
+                                       "(nothing is written by then)")
+      .range(0.001, 1e6);
   return s;
 }
 
@@ -30,6 +33,11 @@ ParamSchema trainer_schema() {
             "can be continued exactly")
       .range(0, 1e12);
   s.add_bool("progress", true, "print a progress line while training");
+  s.add_string("on_nan", "stop",
+               "what a non-finite observation or reward from the env does: \"stop\" the run with an error naming "
+               "env and step (the last checkpoint stays resumable), or \"skip-episode\": drop that transition, "
+               "count it, and start a new episode")
+      .one_of({"stop", "skip-episode"});
   return s;
 }
 
@@ -67,6 +75,8 @@ std::unique_ptr<Experiment> build_experiment(Manifest manifest, const PluginLoad
   if (r.name.empty()) r.name = m.file.stem().string();
   r.seed = x->run_params.get_int("seed");
   r.threads = static_cast<int>(x->run_params.get_int("threads"));
+  r.factory_timeout_s = x->run_params.get_real("factory_timeout_s");
+  set_factory_timeout(r.factory_timeout_s);
   if (r.threads == 0) r.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const std::filesystem::path out = x->run_params.get_string("output");
   r.output = out.is_absolute() ? out : m.dir / out;
@@ -83,6 +93,7 @@ std::unique_ptr<Experiment> build_experiment(Manifest manifest, const PluginLoad
   t.eval_episodes = tp.get_int("eval_episodes");
   t.checkpoint_every = tp.get_int("checkpoint_every");
   t.progress = tp.get_bool("progress");
+  t.skip_nan_episodes = tp.get_string("on_nan") == "skip-episode";
 
   auto lookup = [&](const Section& s, ComponentKind kind) {
     try {

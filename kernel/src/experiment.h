@@ -20,6 +20,7 @@ struct RunSettings {
   std::int64_t seed = 0;
   int threads = 1;
   std::filesystem::path output;  // folder that holds runs, resolved against the manifest
+  double factory_timeout_s = 120;  // a plugin factory that takes longer stops the kernel
 };
 
 // [trainer]: the loop's budget and rhythm.
@@ -34,6 +35,7 @@ struct TrainerSettings {
   std::int64_t eval_episodes = 10;
   std::int64_t checkpoint_every = 0;  // 0: no checkpoints
   bool progress = true;
+  bool skip_nan_episodes = false;  // on_nan = "skip-episode" (else "stop")
 };
 
 ParamSchema run_schema();

@@ -64,6 +64,21 @@ Trainer::Trainer(Experiment& x, RunStore& store) : x_(x), store_(store) {
   next_checkpoint_ = x_.trainer.checkpoint_every;
 }
 
+// What is not finite in a step's result ("reward inf", "observation[3] nan"), or "".
+static std::string non_finite(float reward, std::span<const float> obs) {
+  char text[64];
+  if (!std::isfinite(reward)) {
+    std::snprintf(text, sizeof text, "reward %g", static_cast<double>(reward));
+    return text;
+  }
+  for (std::size_t k = 0; k < obs.size(); ++k)
+    if (!std::isfinite(obs[k])) {
+      std::snprintf(text, sizeof text, "observation[%zu] %g", k, static_cast<double>(obs[k]));
+      return text;
+    }
+  return "";
+}
+
 // Every training episode gets its own seed from (actor, episode number), so an episode
 // is the same whether or not the run was interrupted before it.
 void Trainer::reset_actor(std::size_t i) {
@@ -74,6 +89,9 @@ void Trainer::reset_actor(std::size_t i) {
   } catch (const std::exception& e) {
     throw ComponentError(describe(x_.env_ref) + ": reset failed at step " + std::to_string(step_) + ": " + e.what());
   }
+  if (const std::string bad = non_finite(0.0f, a.obs); !bad.empty())
+    throw ComponentError(describe(x_.env_ref) + " (actor " + std::to_string(i) + "): reset gave a non-finite " + bad +
+                         " at step " + std::to_string(step_));
   ++a.episode_index;
   a.episode_return = 0;
   a.episode_steps = 0;
@@ -89,6 +107,21 @@ void Trainer::act_and_store(std::size_t i) {
     r = a.env->step(a.action, a.next_obs);
   } catch (const std::exception& e) {
     throw ComponentError(describe(x_.env_ref) + ": step failed at step " + std::to_string(step_) + ": " + e.what());
+  }
+  if (a.env->spec().observation.dim() != spec.observation.dim())
+    throw ComponentError(describe(x_.env_ref) + ": the observation size changed from " +
+                         std::to_string(spec.observation.dim()) + " to " +
+                         std::to_string(a.env->spec().observation.dim()) + " at step " + std::to_string(step_));
+  if (const std::string bad = non_finite(r.reward, a.next_obs); !bad.empty()) {
+    const std::string what = describe(x_.env_ref) + " (actor " + std::to_string(i) + "): non-finite " + bad +
+                             " at step " + std::to_string(step_);
+    if (!x_.trainer.skip_nan_episodes)
+      throw ComponentError(what + " (trainer.on_nan = \"stop\"; \"skip-episode\" drops such episodes and goes on)");
+    ++skipped_episodes_;
+    store_.log("skipped an episode: " + what);
+    std::fprintf(stderr, "warning: skipped an episode: %s\n", what.c_str());
+    reset_actor(i);  // the transition is not stored; the next episode has its own seed
+    return;
   }
   ++a.episode_steps;
   if (a.episode_steps >= spec.max_episode_steps) r.truncated = true;  // the kernel's time limit
@@ -115,18 +148,36 @@ EvalResult Trainer::evaluate(const std::function<void(std::span<const float>, st
   std::vector<float> obs(spec.observation.dim()), action(spec.action.dim());
   const Rng seeds = x_.root.derive("eval");
   double sum = 0, sum_sq = 0, successes = 0, success_known = 0;
+  std::int64_t skipped = 0;
   const auto n = x_.trainer.eval_episodes;
   for (std::int64_t k = 0; k < n; ++k) {
     Rng episode_seed = seeds.derive(static_cast<std::uint64_t>(k));
-    env.reset(episode_seed.next_u64(), obs);
     double ret = 0;
     float success = std::nanf("");
-    for (int t = 0; t < spec.max_episode_steps; ++t) {
-      policy(obs, action);
-      const StepResult r = env.step(action, obs);
-      ret += r.reward;
-      if (!std::isnan(r.is_success)) success = r.is_success;
-      if (r.terminated || r.truncated) break;
+    std::string bad;
+    try {
+      env.reset(episode_seed.next_u64(), obs);
+      bad = non_finite(0.0f, obs);
+      for (int t = 0; t < spec.max_episode_steps && bad.empty(); ++t) {
+        policy(obs, action);
+        const StepResult r = env.step(action, obs);
+        bad = non_finite(r.reward, obs);
+        ret += r.reward;
+        if (!std::isnan(r.is_success)) success = r.is_success;
+        if (r.terminated || r.truncated) break;
+      }
+    } catch (const ComponentError&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw ComponentError(describe(x_.env_ref) + " (evaluation): failed at step " + std::to_string(step_) + ": " + e.what());
+    }
+    if (!bad.empty()) {
+      const std::string what = describe(x_.env_ref) + " (evaluation episode " + std::to_string(k) + "): non-finite " +
+                               bad + " at step " + std::to_string(step_);
+      if (!x_.trainer.skip_nan_episodes) throw ComponentError(what + " (trainer.on_nan = \"stop\")");
+      store_.log("skipped an evaluation episode: " + what);
+      ++skipped;
+      continue;  // not counted
     }
     sum += ret;
     sum_sq += ret * ret;
@@ -136,8 +187,9 @@ EvalResult Trainer::evaluate(const std::function<void(std::span<const float>, st
     }
   }
   EvalResult e;
-  e.mean_return = sum / static_cast<double>(n);
-  e.std_return = std::sqrt(std::max(0.0, sum_sq / static_cast<double>(n) - e.mean_return * e.mean_return));
+  const double counted = static_cast<double>(n) - static_cast<double>(skipped);
+  e.mean_return = counted > 0 ? sum / counted : std::nan("");
+  e.std_return = counted > 0 ? std::sqrt(std::max(0.0, sum_sq / counted - e.mean_return * e.mean_return)) : std::nan("");
   e.success_rate = success_known > 0 ? successes / success_known : std::nan("");
   return e;
 }
@@ -305,6 +357,16 @@ void Trainer::print_progress() {
 }
 
 TrainSummary Trainer::run() {
+  try {
+    return run_loop();
+  } catch (const std::exception& e) {
+    // the run's own log keeps the reason; checkpoints already written stay as they were
+    store_.log(std::string("error: ") + e.what());
+    throw;
+  }
+}
+
+TrainSummary Trainer::run_loop() {
   const auto& tr = x_.trainer;
   start_ = last_progress_ = Clock::now();
   last_progress_step_ = step_;
@@ -331,6 +393,9 @@ TrainSummary Trainer::run() {
     }
     if (tr.progress) print_progress();
   }
+  if (skipped_episodes_ > 0)
+    std::printf("skipped %lld episodes with non-finite observations or rewards (trainer.on_nan); see log.txt\n",
+                static_cast<long long>(skipped_episodes_));
   summary_.steps = step_;
   summary_.wall_seconds = wall_before_ + std::chrono::duration<double>(Clock::now() - start_).count();
   return summary_;

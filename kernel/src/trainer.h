@@ -51,6 +51,7 @@ class Trainer {
     std::uint64_t episode_index = 0;  // episodes started; seeds the next reset
   };
 
+  TrainSummary run_loop();
   void reset_actor(std::size_t i);
   void act_and_store(std::size_t i);
   void evaluate_and_record();
@@ -67,6 +68,7 @@ class Trainer {
   Rng warmup_rng_;
   std::int64_t step_ = 0;
   std::int64_t episodes_ = 0;
+  std::int64_t skipped_episodes_ = 0;  // trainer.on_nan = "skip-episode": not checkpointed, logged
   std::deque<double> recent_returns_;
   std::int64_t next_checkpoint_ = 0;
   double wall_before_ = 0;  // wall seconds of earlier sessions of this run

@@ -1,0 +1,12 @@
+# Plugin faults: a test plugin injects them into a real run; the kernel must name them,
+# keep the last checkpoint resumable, and honour trainer.on_nan.
+set(fault_dir ${CMAKE_BINARY_DIR}/tests/fault_plugins)
+add_library(faulty_env MODULE faulty_env.cc)
+target_link_libraries(faulty_env PRIVATE xplore_sdk)
+set_target_properties(faulty_env PROPERTIES PREFIX "" OUTPUT_NAME xplore_faulty
+  LIBRARY_OUTPUT_DIRECTORY ${fault_dir} CXX_VISIBILITY_PRESET hidden)
+
+add_test(NAME faults.injected_faults_are_named_and_resumable
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/faults.sh $<TARGET_FILE:xplore> ${fault_dir}
+          ${CMAKE_CURRENT_SOURCE_DIR}/faulty.toml ${CMAKE_CURRENT_BINARY_DIR}/work)
+set_tests_properties(faults.injected_faults_are_named_and_resumable PROPERTIES LABELS faults TIMEOUT 300)

@@ -1,0 +1,94 @@
+// A test plugin that injects one fault into an otherwise simple env (a point pushed along
+// a line), in the actor0 instance only, at a chosen step: step throws, a NaN observation,
+// an infinite reward, an observation that changes size, or a factory that hangs.
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include "xplore/plugin.h"
+
+namespace {
+
+enum class Fault { none, throw_in_step, nan_observation, inf_reward, grow_observation };
+
+class Faulty : public xplore::Env {
+ public:
+  Faulty(Fault fault, std::int64_t at_step) : fault_(fault), at_step_(at_step) {
+    spec_.observation = xplore::Space::box(2, -100, 100);
+    spec_.action = xplore::Space::box(1, -1, 1);
+    spec_.max_episode_steps = 50;
+    grown_ = spec_;
+    grown_.observation = xplore::Space::box(3, -100, 100);
+  }
+  const xplore::EnvSpec& spec() const override { return steps_ > at_step_ && fault_ == Fault::grow_observation ? grown_ : spec_; }
+  void reset(std::optional<std::uint64_t> seed, std::span<float> obs) override {
+    if (seed) x_ = static_cast<double>(*seed % 1000) / 1000.0 - 0.5;
+    v_ = 0;
+    write(obs);
+  }
+  xplore::StepResult step(std::span<const float> action, std::span<float> obs) override {
+    ++steps_;
+    v_ = 0.9 * v_ + 0.1 * action[0];
+    x_ = std::clamp(x_ + v_, -10.0, 10.0);
+    write(obs);
+    xplore::StepResult r;
+    r.reward = static_cast<float>(-x_ * x_);
+    if (steps_ == at_step_) {
+      if (fault_ == Fault::throw_in_step) throw std::runtime_error("injected fault: the simulator diverged");
+      if (fault_ == Fault::nan_observation) obs[1] = std::numeric_limits<float>::quiet_NaN();
+      if (fault_ == Fault::inf_reward) r.reward = std::numeric_limits<float>::infinity();
+    }
+    return r;
+  }
+  bool save_state(xplore::ArchiveWriter& out) const override {
+    out.put_f64("x", x_);
+    out.put_f64("v", v_);
+    out.put_u64("steps", static_cast<std::uint64_t>(steps_));
+    return true;
+  }
+  void load_state(const xplore::ArchiveReader& in) override {
+    x_ = in.get_f64("x");
+    v_ = in.get_f64("v");
+    steps_ = static_cast<std::int64_t>(in.get_u64("steps"));
+  }
+
+ private:
+  void write(std::span<float> obs) const {
+    obs[0] = static_cast<float>(x_);
+    obs[1] = static_cast<float>(v_);
+  }
+  Fault fault_;
+  std::int64_t at_step_;
+  xplore::EnvSpec spec_, grown_;
+  double x_ = 0, v_ = 0;
+  std::int64_t steps_ = 0;  // env steps of this instance, across episodes
+};
+
+Fault fault_named(const std::string& name) {
+  if (name == "throw") return Fault::throw_in_step;
+  if (name == "nan_observation") return Fault::nan_observation;
+  if (name == "inf_reward") return Fault::inf_reward;
+  if (name == "grow_observation") return Fault::grow_observation;
+  return Fault::none;
+}
+
+}  // namespace
+
+XPLORE_PLUGIN("faulty", "1.0.0", registry) {
+  xplore::ParamSchema schema;
+  schema.add_string("fault", "none", "the fault to inject into the actor0 instance")
+      .one_of({"none", "throw", "nan_observation", "inf_reward", "grow_observation", "hang_factory"});
+  schema.add_int("at_step", 150, "the actor0 instance's env step at which the fault happens").at_least(1);
+  schema.add_real("hang_s", 30, "how long the factory hangs (fault = hang_factory)").range(0, 3600);
+  registry.add_env("fault/Faulty-v0", "a point on a line, with one injected fault", schema,
+                   [](const xplore::Params& p, const xplore::EnvContext& ctx) -> std::unique_ptr<xplore::Env> {
+                     const std::string fault = p.get_string("fault");
+                     if (fault == "hang_factory" && ctx.instance_name == "actor0")
+                       std::this_thread::sleep_for(std::chrono::duration<double>(p.get_real("hang_s")));
+                     const bool here = ctx.instance_name == "actor0";
+                     return std::make_unique<Faulty>(here ? fault_named(fault) : Fault::none, p.get_int("at_step"));
+                   });
+}
