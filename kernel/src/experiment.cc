@@ -66,6 +66,7 @@ Params merged(const Params& base, const Params& overrides) {
 std::unique_ptr<Experiment> build_experiment(Manifest manifest, const PluginLoader& loader) {
   auto x = std::make_unique<Experiment>();
   x->manifest = std::move(manifest);
+  x->plugins = loader.plugins();
   auto& m = x->manifest;
 
   x->run_params = validate(m.run, run_schema(), "[run]");
@@ -169,6 +170,12 @@ std::unique_ptr<Experiment> build_experiment(Manifest manifest, const PluginLoad
     x->streams.push_back(std::make_unique<ReplayBuffer>(t.replay_capacity, obs_dim, act_dim));
   }
   return x;
+}
+
+std::string Experiment::plugin_record() const {
+  std::string out;
+  for (const auto& p : plugins) out += p->sha256 + "  " + p->path.string() + "  " + p->name + " " + p->version + "\n";
+  return out;
 }
 
 std::string Experiment::resolved_manifest() const {

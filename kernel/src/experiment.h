@@ -55,6 +55,10 @@ struct Experiment {
   std::vector<std::shared_ptr<Env>> actor_envs;
   std::shared_ptr<Env> eval_env;
   std::vector<std::unique_ptr<ReplayBuffer>> streams;
+  std::vector<std::shared_ptr<const LoadedPlugin>> plugins;  // every plugin loaded, for the record
+
+  // "sha256  path  name version" per loaded plugin, one a line.
+  std::string plugin_record() const;
 
   // The resolved manifest (every parameter, defaults included) as TOML.
   std::string resolved_manifest() const;

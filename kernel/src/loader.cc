@@ -2,6 +2,7 @@
 #include "loader.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <sstream>
 
@@ -10,6 +11,7 @@
 #include <boost/dll/runtime_symbol_info.hpp>
 #include <boost/dll/shared_library.hpp>
 
+#include "sha256.h"
 #include "suggest.h"
 
 namespace fs = std::filesystem;
@@ -78,6 +80,25 @@ void PluginLoader::load_folders(const std::vector<fs::path>& folders) {
   }
 }
 
+namespace {
+
+// Why a plugin file may not be trusted: it, or the folder it is in, is world-writable.
+std::string writable_by_others(const fs::path& file) {
+  for (const fs::path& p : {file, file.parent_path()}) {
+    std::error_code ec;
+    const auto perms = fs::status(p, ec).permissions();
+    if (ec || (perms & fs::perms::others_write) == fs::perms::none) continue;
+    char mode[8];
+    std::snprintf(mode, sizeof mode, "%04o", static_cast<unsigned>(perms) & 07777u);
+    return "refused: " + std::string(p == file ? "the file" : "its folder") + " " + p.string() +
+           " is world-writable (mode " + mode + "), so anyone on this machine could change the code it loads; run "
+           "chmod o-w " + p.string() + ", or pass --allow-writable-plugins";
+  }
+  return "";
+}
+
+}  // namespace
+
 bool PluginLoader::load_file(const fs::path& file) {
   std::error_code fec;
   const fs::path canonical = fs::weakly_canonical(file, fec);
@@ -87,6 +108,14 @@ bool PluginLoader::load_file(const fs::path& file) {
     return false;
   };
   if (!fs::exists(canonical)) return fail("no such file");
+  if (!allow_writable_)
+    if (auto why = writable_by_others(canonical); !why.empty()) return fail(why);
+  std::string digest;
+  try {
+    digest = sha256_hex_of_file(canonical);
+  } catch (const std::exception& e) {
+    return fail(e.what());
+  }
 
   auto lib = std::make_shared<boost::dll::shared_library>();
   boost::dll::fs::error_code ec;
@@ -113,6 +142,7 @@ bool PluginLoader::load_file(const fs::path& file) {
   plugin->name = d->plugin_name ? d->plugin_name : "?";
   plugin->version = d->plugin_version ? d->plugin_version : "?";
   plugin->sdk_version = d->sdk_version;
+  plugin->sha256 = digest;
   plugin->library = lib;
   try {
     plugin->components = d->components();

@@ -20,6 +20,7 @@ namespace xplore::kernel {
 struct LoadedPlugin {
   std::filesystem::path path;
   std::string name, version, sdk_version;
+  std::string sha256;  // of the file as loaded, recorded in every run folder
   std::shared_ptr<boost::dll::shared_library> library;  // held by every object it makes
   const ComponentRegistry* components = nullptr;
 };
@@ -52,8 +53,10 @@ class PluginLoader {
   // loading goes on. A folder that does not exist is skipped.
   void load_folders(const std::vector<std::filesystem::path>& folders);
 
-  // Loads one library; returns false (and records why) when it fails.
+  // Loads one library; returns false (and records why) when it fails. A file or folder
+  // that anyone may write to is refused unless allowed (--allow-writable-plugins).
   bool load_file(const std::filesystem::path& file);
+  void set_allow_writable(bool allow) { allow_writable_ = allow; }
 
   const std::vector<std::shared_ptr<const LoadedPlugin>>& plugins() const { return plugins_; }
   const std::vector<LoadFailure>& failures() const { return failures_; }
@@ -71,6 +74,7 @@ class PluginLoader {
   std::vector<std::shared_ptr<const LoadedPlugin>> plugins_;
   std::vector<LoadFailure> failures_;
   std::map<std::string, ComponentRef> by_id_;
+  bool allow_writable_ = false;
 };
 
 // Checks a descriptor against this kernel; empty when it matches, else the reason with

@@ -71,6 +71,9 @@ commands:
 options for every command:
   --plugin-path DIR       look for plugins in DIR first (repeatable); XPLORE_PLUGIN_PATH
                           and the install folder are searched after it
+  --allow-writable-plugins
+                          load plugins from world-writable files or folders (refused
+                          otherwise: anyone could change the code they hold)
 )";
 
 struct CommandLine {
@@ -78,6 +81,7 @@ struct CommandLine {
   std::vector<std::string> positional, overrides, plugin_paths, passthrough, sbatch_args;
   std::map<std::string, std::string> options;  // -o, --x, --y, --smooth, --milestones
   bool force = false;
+  bool allow_writable_plugins = false;
 };
 
 CommandLine parse(int argc, char** argv) {
@@ -92,6 +96,7 @@ CommandLine parse(int argc, char** argv) {
     else if (a.rfind("--set=", 0) == 0) cl.overrides.push_back(a.substr(6));
     else if (a == "--plugin-path") cl.plugin_paths.push_back(value("--plugin-path"));
     else if (a == "--force") cl.force = true;
+    else if (a == "--allow-writable-plugins") cl.allow_writable_plugins = true;
     else if (a == "--sbatch") cl.sbatch_args.push_back(value("--sbatch"));
     else if (a == "-o" || a == "--x" || a == "--y" || a == "--smooth" || a == "--milestones" || a == "--policy" ||
              a == "--episodes" || a == "--steps" || a == "--size" || a == "--fps" || a == "--every" || a == "--frames" ||
@@ -111,8 +116,9 @@ void report_failures(const PluginLoader& loader) {
     std::fprintf(stderr, "warning: plugin %s not loaded: %s\n", f.path.c_str(), f.reason.c_str());
 }
 
-PluginLoader load_plugins(const std::vector<fs::path>& first) {
+PluginLoader load_plugins(const std::vector<fs::path>& first, bool allow_writable) {
   PluginLoader loader;
+  loader.set_allow_writable(allow_writable);
   std::vector<fs::path> folders = first;
   for (auto& p : PluginLoader::default_search_path()) folders.push_back(p);
   loader.load_folders(folders);
@@ -141,7 +147,7 @@ std::unique_ptr<Experiment> assemble(const fs::path& manifest, const CommandLine
     Manifest m = load_manifest(manifest, cl.overrides);
     auto first = as_paths(cl.plugin_paths);
     first.insert(first.end(), m.plugin_paths.begin(), m.plugin_paths.end());
-    PluginLoader loader = load_plugins(first);
+    PluginLoader loader = load_plugins(first, cl.allow_writable_plugins);
     report_failures(loader);
     return build_experiment(std::move(m), loader);
   } catch (const ManifestError& e) {
@@ -176,6 +182,7 @@ int run_manifest(const fs::path& manifest, const CommandLine& cl, bool sweep_run
   try {
     RunStore store(dir, cl.force ? RunStore::Mode::replace : RunStore::Mode::create);
     store.write_file("manifest.resolved.toml", x->resolved_manifest());
+    store.write_file("plugins.txt", x->plugin_record());
     std::printf("run %s: %s with %s and %s, seed %lld, %lld steps -> %s\n", x->run.name.c_str(), x->manifest.env.id.c_str(),
                 x->manifest.learner.id.c_str(), x->manifest.explorer.id.c_str(), static_cast<long long>(x->run.seed),
                 static_cast<long long>(x->trainer.total_steps), dir.c_str());
@@ -224,6 +231,12 @@ int resume_dir(const fs::path& dir, const CommandLine& cl) {
       std::printf("resume %s: no checkpoint yet, starting from step 0\n", dir.c_str());
     }
     store->log("resume from step " + std::to_string(from));
+    {  // the plugins this session loaded, after those of the earlier sessions
+      std::ifstream earlier(dir / "plugins.txt");
+      std::string record((std::istreambuf_iterator<char>(earlier)), std::istreambuf_iterator<char>());
+      record += "# resumed at step " + std::to_string(from) + "\n" + x->plugin_record();
+      store->write_file("plugins.txt", record);
+    }
     std::fflush(stdout);
     print_summary(trainer->run(), dir);
   } catch (const std::exception& e) {
@@ -358,6 +371,7 @@ int cmd_sweep(const CommandLine& cl) {
     for (const auto& path : cl.plugin_paths) o.run_args.insert(o.run_args.end(), {"--plugin-path", fs::absolute(path).string()});
     for (const auto& set : cl.overrides) o.run_args.insert(o.run_args.end(), {"--set", set});
     if (cl.options.count("--seeds")) o.run_args.insert(o.run_args.end(), {"--seeds", cl.options.at("--seeds")});
+    if (cl.allow_writable_plugins) o.run_args.push_back("--allow-writable-plugins");
     o.sbatch_args = cl.sbatch_args;
     const std::string backend = cl.options.count("--backend") ? cl.options.at("--backend") : "local";
     if (backend == "slurm") return submit_slurm(sweep, o);
@@ -464,7 +478,7 @@ std::string range_text(const ParamSpec& s) {
 }
 
 int cmd_plugins(const CommandLine& cl) {
-  PluginLoader loader = load_plugins(as_paths(cl.plugin_paths));
+  PluginLoader loader = load_plugins(as_paths(cl.plugin_paths), cl.allow_writable_plugins);
   for (const auto& p : loader.plugins()) {
     std::printf("plugin %s %s  (SDK %s)  %s\n", p->name.c_str(), p->version.c_str(), p->sdk_version.c_str(), p->path.c_str());
     for (const auto& e : p->components->entries()) {
@@ -560,7 +574,7 @@ int cmd_check(const CommandLine& cl) {
     std::fprintf(stderr, "usage: xplore check ID_OR_PLUGIN_FILE [GTEST_FLAGS]\n");
     return kExitUsage;
   }
-  PluginLoader loader = load_plugins(as_paths(cl.plugin_paths));
+  PluginLoader loader = load_plugins(as_paths(cl.plugin_paths), cl.allow_writable_plugins);
   return run_check(cl.positional[0], loader, cl.passthrough);
 }
 

@@ -75,6 +75,25 @@ TEST_F(CliRun, tiny_run_writes_metrics_and_the_resolved_manifest) {
   EXPECT_NE(read(dir / "log.txt").find("eval  step 300"), std::string::npos);
 }
 
+TEST_F(CliRun, run_folder_records_the_path_and_sha256_of_every_plugin) {
+  const auto r = run("run " + data("tiny.toml") + output_flag());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto record = read(out / "tiny" / "seed3" / "plugins.txt");
+  std::istringstream lines(record);
+  int plugins = 0;
+  bool classic = false;
+  for (std::string digest, path, name; lines >> digest >> path >> name; ++plugins) {
+    std::string version;
+    lines >> version;
+    EXPECT_EQ(digest.size(), 64u) << record;
+    EXPECT_EQ(digest.find_first_not_of("0123456789abcdef"), std::string::npos) << record;
+    EXPECT_TRUE(fs::exists(path)) << path;
+    if (name == "classic") classic = true;
+  }
+  EXPECT_GE(plugins, 4) << record;
+  EXPECT_TRUE(classic) << record;
+}
+
 TEST_F(CliRun, resolved_manifest_reruns_to_the_same_metrics) {
   ASSERT_EQ(run("run " + data("tiny.toml") + output_flag() + " --set trainer.progress=false").exit_code, 0);
   const fs::path dir = out / "tiny" / "seed3";

@@ -1,10 +1,14 @@
 // Loader tests: broken plugins are refused with precise reasons and the kernel goes on.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <cstdio>
 #include <filesystem>
 
 #include "components.h"
 #include "loader.h"
+#include "sha256.h"
 
 namespace fs = std::filesystem;
 using namespace xplore;
@@ -130,6 +134,69 @@ TEST(LoaderFile, missing_file_is_reported) {
   EXPECT_FALSE(loader.load_file(kFixtures / "does_not_exist.so"));
   ASSERT_EQ(loader.failures().size(), 1u);
   EXPECT_EQ(loader.failures()[0].reason, "no such file");
+}
+
+// A copy of the good fixture in a fresh folder, with the given modes for folder and file.
+fs::path writable_copy(const std::string& tag, fs::perms folder_perms, fs::perms file_perms) {
+  const fs::path dir = fs::temp_directory_path() / ("xplore_perm_" + tag + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path file = dir / "fixture_good.so";
+  fs::copy_file(kFixtures / "fixture_good.so", file);
+  fs::permissions(file, file_perms);
+  fs::permissions(dir, folder_perms);
+  return file;
+}
+
+TEST(LoaderPermissions, world_writable_file_is_refused_unless_allowed) {
+  const auto file = writable_copy("file", fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
+                                              fs::perms::others_read | fs::perms::others_exec,
+                                  fs::perms::all);
+  PluginLoader strict;
+  EXPECT_FALSE(strict.load_file(file));
+  ASSERT_EQ(strict.failures().size(), 1u);
+  const auto& why = strict.failures()[0].reason;
+  EXPECT_NE(why.find("the file " + file.string() + " is world-writable (mode 0777)"), std::string::npos) << why;
+  EXPECT_NE(why.find("--allow-writable-plugins"), std::string::npos) << why;
+  PluginLoader lenient;
+  lenient.set_allow_writable(true);
+  EXPECT_TRUE(lenient.load_file(file));
+  fs::remove_all(file.parent_path());
+}
+
+TEST(LoaderPermissions, world_writable_folder_is_refused) {
+  const auto file = writable_copy("dir", fs::perms::all, fs::perms::owner_all | fs::perms::group_read | fs::perms::others_read);
+  PluginLoader strict;
+  strict.load_folders({file.parent_path()});
+  ASSERT_EQ(strict.failures().size(), 1u);
+  EXPECT_NE(strict.failures()[0].reason.find("its folder " + file.parent_path().string() + " is world-writable"),
+            std::string::npos)
+      << strict.failures()[0].reason;
+  EXPECT_TRUE(strict.plugins().empty());
+  fs::remove_all(file.parent_path());
+}
+
+TEST(LoaderRecord, every_plugin_carries_the_sha256_of_its_file) {
+  PluginLoader loader;
+  ASSERT_TRUE(loader.load_file(kFixtures / "fixture_good.so"));
+  const std::string cmd = "sha256sum '" + (kFixtures / "fixture_good.so").string() + "'";
+  std::FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  char digest[65] = "";
+  ASSERT_EQ(std::fscanf(p, "%64s", digest), 1);
+  pclose(p);
+  EXPECT_EQ(loader.plugins()[0]->sha256, digest) << "must agree with coreutils' sha256sum";
+}
+
+TEST(Sha256, matches_the_fips_examples) {
+  auto hex = [](const std::string& s) {
+    return sha256_hex({reinterpret_cast<const std::uint8_t*>(s.data()), s.size()});
+  };
+  EXPECT_EQ(hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  EXPECT_EQ(hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  EXPECT_EQ(hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
+            "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+  EXPECT_EQ(hex(std::string(1000000, 'a')), "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
 }
 
 }  // namespace
