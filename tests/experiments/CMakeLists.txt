@@ -15,15 +15,19 @@ foreach(manifest ${ci_manifests})
   set_tests_properties(experiment.${test_name} PROPERTIES LABELS experiment TIMEOUT 600)
 endforeach()
 
-# every paper sweep (experiments/paper/*.toml with a [sweep] table) at a tiny budget
-file(GLOB paper_sweeps CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/experiments/paper/*.toml)
-foreach(sweep ${paper_sweeps})
-  file(READ ${sweep} text)
-  if(NOT text MATCHES "\n\\[sweep\\]" OR NOT TARGET mujoco)
-    continue()
-  endif()
-  get_filename_component(name ${sweep} NAME_WE)
-  add_test(NAME experiment.paper_${name}
-    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/paper_sweep.sh $<TARGET_FILE:xplore> ${sweep} ${CMAKE_CURRENT_BINARY_DIR}/paper_${name})
-  set_tests_properties(experiment.paper_${name} PROPERTIES LABELS experiment TIMEOUT 600)
-endforeach()
+# every paper sweep at a tiny budget, with the learner shrunk
+if(TARGET mujoco)
+  foreach(name benchmark table1 ablations)
+    add_test(NAME experiment.paper_${name}
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/paper_sweep.sh $<TARGET_FILE:xplore> ${PROJECT_SOURCE_DIR}/experiments/paper/${name}.toml
+              ${CMAKE_CURRENT_BINARY_DIR}/paper_${name}
+              --set learner.hidden=16 --set learner.cem_samples=8 --set learner.cem_elites=2)
+    set_tests_properties(experiment.paper_${name} PROPERTIES LABELS experiment TIMEOUT 600)
+  endforeach()
+endif()
+if(TARGET minatar)
+  add_test(NAME experiment.paper_pixel_games
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/paper_sweep.sh $<TARGET_FILE:xplore> ${PROJECT_SOURCE_DIR}/experiments/paper/pixel_games.toml
+            ${CMAKE_CURRENT_BINARY_DIR}/paper_pixel_games --set learner.hidden=16 --set learner.conv_filters=4)
+  set_tests_properties(experiment.paper_pixel_games PROPERTIES LABELS experiment TIMEOUT 600)
+endif()

@@ -1,15 +1,15 @@
 #!/usr/bin/env bash
 # A paper sweep at a tiny budget, so its file cannot rot: the real sweep file (its
 # variants, axes and settings) with one seed and every run cut to a few dozen steps; every
-# run must finish, and the sweep folder must plot.
-#   paper_sweep.sh XPLORE SWEEP WORK_DIR
+# run must finish, and the sweep folder must plot. Extra arguments shrink the learner.
+#   paper_sweep.sh XPLORE SWEEP WORK_DIR [--set learner.KEY=VALUE ...]
 set -euo pipefail
 xplore=$1 sweep=$2 work=$3
+shift 3
 rm -rf "$work" && mkdir -p "$work"
 tiny=(--set trainer.total_steps=60 --set trainer.warmup_steps=30 --set trainer.eval_every=60
       --set trainer.eval_episodes=1 --set trainer.batch_size=16 --set trainer.replay_capacity=1000
-      --set trainer.checkpoint_every=0 --set trainer.progress=false --set env.max_episode_steps=50
-      --set learner.hidden=16 --set learner.cem_samples=8 --set learner.cem_elites=2)
+      --set trainer.checkpoint_every=0 --set trainer.progress=false --set env.max_episode_steps=50 "$@")
 "$xplore" sweep "$sweep" --output "$work" --seeds 1 --jobs 2 "${tiny[@]}" >"$work/sweep.txt" 2>&1 ||
   { cat "$work/sweep.txt"; echo "FAIL: the sweep did not finish"; exit 1; }
 summary=$(grep -E "^sweep .* runs:" "$work/sweep.txt")

@@ -29,3 +29,11 @@ add_test(NAME learning.mountain_car_epsilon_greedy
   COMMAND ${seeds} $<TARGET_FILE:xplore> ${PROJECT_SOURCE_DIR}/experiments/qxplore/mountain_car_epsilon_greedy.toml
           ${CMAKE_CURRENT_BINARY_DIR}/mountain_car_epsilon_greedy 1,2,3,4,5 0.5 0 1)
 set_tests_properties(learning.mountain_car_epsilon_greedy PROPERTIES LABELS learning TIMEOUT 900)
+
+# dueling double DQN with MinAtar's conv network beats a random policy on MinAtar
+# Breakout after 40k steps: the final greedy evaluation (20 episodes) returns at least
+# 2.0, five times the random policy's 0.40 (issue 7; seed 1 gives 6.7)
+add_test(NAME learning.minatar_breakout_ddqn
+  COMMAND ${expect} $<TARGET_FILE:xplore> ${PROJECT_SOURCE_DIR}/experiments/minatar/breakout_ddqn.toml
+          ${CMAKE_CURRENT_BINARY_DIR}/minatar_breakout_ddqn eval_return 2.0)
+set_tests_properties(learning.minatar_breakout_ddqn PROPERTIES LABELS learning TIMEOUT 900)
