@@ -13,6 +13,7 @@ add_library(xplore_sdk SHARED
   src/bonus/rnd.cc
   src/nn/cem.cc
   src/nn/conv.cc
+  src/nn/gemm.cc
   src/nn/mlp.cc
   src/nn/optim.cc
 )
