@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <set>
 #include <stdexcept>
 
 #include "run_reader.h"
@@ -91,19 +92,72 @@ int run_local(const Sweep& sweep, const SweepOptions& o) {
   return failed;
 }
 
+// The run indices of this sweep that Slurm holds (pending or running array tasks of this
+// user whose script is this sweep's array.sbatch); false where squeue cannot be asked.
+static bool slurm_queued(const fs::path& script, std::set<std::size_t>& queued) {
+  std::FILE* p = popen("squeue --user=\"$(id -un)\" --noheader --array --format='%K|%o' 2>/dev/null", "r");
+  if (!p) return false;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, p)) {
+    std::string line(buf);
+    while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.pop_back();
+    const auto bar = line.find('|');
+    if (bar == std::string::npos || line.substr(bar + 1) != script.string()) continue;
+    try {
+      queued.insert(std::stoul(line.substr(0, bar)));
+    } catch (const std::exception&) {
+      // not an array task ("N/A")
+    }
+  }
+  return pclose(p) == 0;
+}
+
+// Whether a run's status file says it runs on another host (the node of an array task).
+static bool running_elsewhere(const SweepRun& r) {
+  std::ifstream in(r.status);
+  std::string word, host;
+  long long pid = 0;
+  if (!(in >> word >> pid >> host) || word != "running") return false;
+  char name[256] = "";
+  gethostname(name, sizeof name - 1);
+  return host != name;
+}
+
 int submit_slurm(const Sweep& sweep, const SweepOptions& o) {
-  const auto todo = runs_to_start(sweep);
+  const fs::path dir = fs::absolute(sweep.dir / "slurm");
+  const fs::path script = dir / "array.sbatch";
+  // Slurm's queue first, then the status files: a task that leaves the queue in between has
+  // written its final status. Queued tasks are not submitted twice (their runs have no
+  // status yet while pending); a run that says it runs on another node but is no longer
+  // in the queue was killed with its task (a time limit, a lost node) and goes again,
+  // resuming from its checkpoint.
+  std::set<std::size_t> queued;
+  const bool asked = slurm_queued(script, queued);
+  std::vector<const SweepRun*> todo;
+  std::size_t held = 0, lost = 0;
+  for (const auto& r : sweep.runs) {
+    if (queued.count(r.index)) {
+      ++held;
+      continue;
+    }
+    const RunState s = run_state(r);
+    if (s == RunState::done) continue;
+    if (s == RunState::running) {
+      if (!asked || !running_elsewhere(r)) continue;
+      ++lost;
+    }
+    todo.push_back(&r);
+  }
   if (todo.empty()) {
-    std::printf("sweep %s: every run is done or running; nothing to submit\n", sweep.name.c_str());
+    std::printf("sweep %s: every run is done, running or queued in Slurm (%zu queued); nothing to submit\n",
+                sweep.name.c_str(), held);
     return 0;
   }
   if (std::system("command -v sbatch >/dev/null 2>&1") != 0)
     throw std::runtime_error("--backend slurm needs sbatch on PATH (a Slurm login node)");
   std::string indices;
   for (const SweepRun* r : todo) indices += (indices.empty() ? "" : ",") + std::to_string(r->index);
-  const fs::path dir = sweep.dir / "slurm";
   fs::create_directories(dir);
-  const fs::path script = dir / "array.sbatch";
   {
     std::ofstream out(script, std::ios::trunc);
     out << "#!/bin/bash\n"
@@ -119,7 +173,10 @@ int submit_slurm(const Sweep& sweep, const SweepOptions& o) {
     }
     out << "exec " << cmd << "\n";
   }
-  std::printf("sweep %s: %zu runs to start -> %s\n", sweep.name.c_str(), todo.size(), script.c_str());
+  std::printf("sweep %s: %zu runs to start", sweep.name.c_str(), todo.size());
+  if (held) std::printf(" (%zu more queued in Slurm)", held);
+  if (lost) std::printf(" (%zu of them marked running but gone from Slurm's queue: resumed from their checkpoints)", lost);
+  std::printf(" -> %s\n", script.c_str());
   std::fflush(stdout);
   const int code = std::system(("sbatch " + shell_quote(script.string())).c_str());
   return WIFEXITED(code) ? WEXITSTATUS(code) : 1;
