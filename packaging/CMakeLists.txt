@@ -14,3 +14,6 @@ install(FILES
   ${CMAKE_CURRENT_BINARY_DIR}/xploreConfigVersion.cmake
   ${PROJECT_SOURCE_DIR}/sdk/cmake/XploreHelpers.cmake
   DESTINATION ${XPLORE_CMAKE_INSTALL_DIR})
+
+# Debian packages, from the build folder: `cpack -G DEB` (see packaging/debian.cmake).
+include(${CMAKE_CURRENT_SOURCE_DIR}/debian.cmake)
