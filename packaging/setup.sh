@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git ca-certificates
   libeigen3-dev libboost-dev libtomlplusplus-dev
-  libmujoco-dev libgl-dev libopengl-dev
+  libmujoco-dev libgl-dev libopengl-dev libbullet-dev
   libegl-dev libegl-mesa0 libgl1-mesa-dri ffmpeg
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox

@@ -13,6 +13,15 @@ if(TARGET mujoco AND TARGET mujoco::mujoco)
   add_dependencies(mujoco_bench mujoco)
 endif()
 
+# the Bullet cheetah against the MuJoCo cheetah, both through their plugins
+if(TARGET bullet AND TARGET mujoco)
+  add_executable(bullet_bench bullet_bench.cc)
+  target_link_libraries(bullet_bench PRIVATE xplore::sdk benchmark::benchmark ${CMAKE_DL_LIBS})
+  target_compile_definitions(bullet_bench PRIVATE XPLORE_MUJOCO_PLUGIN="$<TARGET_FILE:mujoco>"
+                                                  XPLORE_BULLET_PLUGIN="$<TARGET_FILE:bullet>")
+  add_dependencies(bullet_bench mujoco bullet)
+endif()
+
 # checkpoint size and write time for a full 1M-transition stream
 add_executable(checkpoint_bench checkpoint_bench.cc)
 target_link_libraries(checkpoint_bench PRIVATE xplore_kernel benchmark::benchmark)
