@@ -37,3 +37,23 @@ add_test(NAME learning.minatar_breakout_ddqn
   COMMAND ${expect} $<TARGET_FILE:xplore> ${PROJECT_SOURCE_DIR}/experiments/minatar/breakout_ddqn.toml
           ${CMAKE_CURRENT_BINARY_DIR}/minatar_breakout_ddqn eval_return 2.0)
 set_tests_properties(learning.minatar_breakout_ddqn PROPERTIES LABELS learning TIMEOUT 900)
+
+# QXplore and RND find DeepSea's far reward; epsilon-greedy does not (issue 4, the discrete
+# half): on a 13 x 13 DeepSea with bsuite's per-cell action mapping, at the same dueling
+# double DQN, epsilon schedule per env step and budget of 30000 env steps (2308 episodes,
+# against the ~2^13 = 8192 that dithering needs), the final greedy evaluation collects the
+# +1 in >= 4 of 5 seeds with QXplore and with RND, and in <= 1 of 5 with epsilon-greedy.
+# Measured over seeds 1..30 (qxplore, epsilon-greedy) and 1..20 (rnd): 26/30, 20/20, 4/30;
+# seeds 1..5 give 5, 5 and 0. About 55 s of CPU for the three.
+add_test(NAME learning.deep_sea_qxplore
+  COMMAND ${seeds} $<TARGET_FILE:xplore> ${PROJECT_SOURCE_DIR}/experiments/deep_sea/deep_sea_qxplore.toml
+          ${CMAKE_CURRENT_BINARY_DIR}/deep_sea_qxplore 1,2,3,4,5 0.9 4 5)
+set_tests_properties(learning.deep_sea_qxplore PROPERTIES LABELS learning TIMEOUT 900)
+add_test(NAME learning.deep_sea_rnd
+  COMMAND ${seeds} $<TARGET_FILE:xplore> ${PROJECT_SOURCE_DIR}/experiments/deep_sea/deep_sea_rnd.toml
+          ${CMAKE_CURRENT_BINARY_DIR}/deep_sea_rnd 1,2,3,4,5 0.9 4 5)
+set_tests_properties(learning.deep_sea_rnd PROPERTIES LABELS learning TIMEOUT 900)
+add_test(NAME learning.deep_sea_epsilon_greedy
+  COMMAND ${seeds} $<TARGET_FILE:xplore> ${PROJECT_SOURCE_DIR}/experiments/deep_sea/deep_sea_epsilon_greedy.toml
+          ${CMAKE_CURRENT_BINARY_DIR}/deep_sea_epsilon_greedy 1,2,3,4,5 0.9 0 1)
+set_tests_properties(learning.deep_sea_epsilon_greedy PROPERTIES LABELS learning TIMEOUT 900)
