@@ -102,6 +102,8 @@ ParamSchema BulletCheetah::schema(CheetahTask task) {
     s.add_real("goal_x", 5.0, "the reward is 1 while the torso's x is strictly beyond this").range(0.0, 1000.0);
     s.add_bool("symmetric", false, "reward |x| > goal_x (the EMI code's rule) instead of x > goal_x");
   }
+  // the MuJoCo tasks' last parameter, so their manifests (resolved ones too) load here
+  s.add_string("model_dir", "", "must stay empty: the Bullet model is built in code (kept for MuJoCo manifests)");
   return s;
 }
 
@@ -113,6 +115,9 @@ BulletCheetah::Config BulletCheetah::config_from(CheetahTask task, const Params&
   if (task == CheetahTask::sparse) {
     c.goal_x = p.get_real("goal_x");
     c.symmetric = p.get_bool("symmetric");
+  }
+  if (!p.get_string("model_dir").empty()) {
+    throw ParamError("model_dir", "the Bullet cheetah has no model file; leave model_dir empty");
   }
   return c;
 }

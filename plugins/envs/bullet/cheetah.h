@@ -35,7 +35,7 @@ class BulletCheetah : public Env {
 
   // The registered id of a task ("bullet/HalfCheetah-v2", ...).
   static const char* id(CheetahTask task);
-  // The parameters a manifest may set for a task (the MuJoCo tasks' less model_dir).
+  // The parameters a manifest may set for a task: the MuJoCo tasks' (model_dir must be empty).
   static ParamSchema schema(CheetahTask task);
   static Config config_from(CheetahTask task, const Params& p);
 
