@@ -191,6 +191,25 @@ TEST(BulletCheetah, SameSeedSameRolloutAndProtocol) {
   EXPECT_THROW(a.step(nan, oa), EnvUsageError);
 }
 
+TEST(BulletCheetah, ParametersAreTheMuJoCoTasks) {
+  // every task takes the MuJoCo task's keys; model_dir only empty (there is no model file)
+  for (CheetahTask task : {CheetahTask::run, CheetahTask::sparse, CheetahTask::local_max_escape}) {
+    const ParamSchema schema = BulletCheetah::schema(task);
+    const BulletCheetah::Config c = BulletCheetah::config_from(task, apply_schema(schema, Params{}));
+    EXPECT_EQ(c.max_episode_steps, task == CheetahTask::run ? 1000 : 500);
+    EXPECT_DOUBLE_EQ(c.reset_noise_scale, 0.1);
+    Params given;
+    given.set("model_dir", std::string("/some/folder"));
+    EXPECT_THROW(BulletCheetah::config_from(task, apply_schema(schema, given)), ParamError);
+  }
+  Params sparse;
+  sparse.set("goal_x", 3.0);
+  sparse.set("symmetric", true);
+  const auto c = BulletCheetah::config_from(CheetahTask::sparse, apply_schema(BulletCheetah::schema(CheetahTask::sparse), sparse));
+  EXPECT_DOUBLE_EQ(c.goal_x, 3.0);
+  EXPECT_TRUE(c.symmetric);
+}
+
 std::vector<std::uint32_t> run_recorded(BulletCheetah& env, Rng actions, int steps) {
   std::vector<float> obs(17), a(6);
   std::vector<std::uint32_t> bits;
