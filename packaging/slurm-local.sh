@@ -16,6 +16,11 @@
 # slurmd on the port after it. /etc/slurm/slurm.conf is made a link to that
 # slurm.conf unless another configuration is already there; otherwise use the printed
 # SLURM_CONF. Exit status 3: the daemons could not be started (the reason is printed).
+#
+# slurmd 22.05 loads a cgroup plugin even with proctrack/linuxproc and task/none, so it
+# needs a cgroup filesystem at /sys/fs/cgroup (cgroup v2, or v1's tmpfs holding the
+# systemd hierarchy) though it puts nothing there. Where there is none (a chroot, say),
+# XPLORE_SLURM_MOUNT_CGROUP=1 mounts a minimal v1 layout (unmounted again by stop).
 set -euo pipefail
 
 dir=${XPLORE_SLURM_DIR:-/var/lib/xplore-slurm}
@@ -48,6 +53,15 @@ stop_all() {
   stop_daemon "$dir/run/slurmctld.pid"
   # munged only where this script started it
   [[ -f $dir/run/munged.ours ]] && stop_daemon /run/munge/munged.pid && rm -f "$dir/run/munged.ours"
+  if [[ -f $dir/run/cgroup.ours ]]; then
+    umount /sys/fs/cgroup/systemd 2>/dev/null || true
+    umount /sys/fs/cgroup 2>/dev/null || true
+    rm -f "$dir/run/cgroup.ours"
+  fi
+  if [[ -f $dir/run/sysfs.ours ]]; then
+    umount /sys 2>/dev/null || true
+    rm -f "$dir/run/sysfs.ours"
+  fi
   return 0
 }
 
@@ -107,6 +121,22 @@ if ! munge -n 2>/dev/null | unmunge >/dev/null 2>&1; then
   munge -n | unmunge >/dev/null 2>&1 || die "munged runs but does not answer: $(tail -n 5 /var/log/munge/munged.log 2>/dev/null)" 3
 fi
 
+# --- a cgroup filesystem for slurmd's cgroup plugin --------------------------------------
+cgroup_fs=$(stat -f -c %T /sys/fs/cgroup 2>/dev/null || true)
+if [[ $cgroup_fs != cgroup2fs ]] && ! mountpoint -q /sys/fs/cgroup/systemd 2>/dev/null; then
+  if [[ ${XPLORE_SLURM_MOUNT_CGROUP:-0} == 1 ]]; then
+    say "mounting a minimal cgroup v1 layout on /sys/fs/cgroup for slurmd"
+    mountpoint -q /sys || { mount -t sysfs sysfs /sys && touch "$dir/run/sysfs.ours"; }
+    mountpoint -q /sys/fs/cgroup || mount -t tmpfs -o mode=0755 cgroup_root /sys/fs/cgroup
+    mkdir -p /sys/fs/cgroup/systemd
+    mount -t cgroup -o none,name=systemd systemd /sys/fs/cgroup/systemd ||
+      die "cannot mount a cgroup hierarchy on /sys/fs/cgroup/systemd" 3
+    touch "$dir/run/cgroup.ours"
+  else
+    die "no cgroup filesystem at /sys/fs/cgroup (found '${cgroup_fs:-nothing}'): slurmd 22.05 loads its cgroup plugin even without cgroup tracking (XPLORE_SLURM_MOUNT_CGROUP=1 mounts a minimal one)" 3
+  fi
+fi
+
 # --- slurm.conf ------------------------------------------------------------------------
 host=$(hostname -s)
 # this machine as slurmd sees it: CPUs, sockets, cores, threads and memory, so the node
@@ -150,6 +180,10 @@ KillWait=10
 $node
 PartitionName=debug Nodes=$host Default=YES MaxTime=INFINITE State=UP
 EOF
+# read from beside slurm.conf; on cgroup v2 without systemd, slurmd goes on without it
+printf '# written by xplore packaging/slurm-local.sh\nCgroupPlugin=autodetect\nIgnoreSystemdOnFailure=yes\n' >>"$tmp.cgroup"
+cmp -s "$tmp.cgroup" "$dir/cgroup.conf" || cp "$tmp.cgroup" "$dir/cgroup.conf"
+rm -f "$tmp.cgroup"
 changed=false
 if ! cmp -s "$tmp" "$conf"; then
   mv "$tmp" "$conf"
