@@ -73,6 +73,11 @@ std::unique_ptr<Experiment> build_experiment(Manifest manifest, const PluginLoad
   x->trainer_params = validate(m.trainer, trainer_schema(), "[trainer]");
   auto& r = x->run;
   r.name = x->run_params.get_string("name");
+  // the name is one folder inside run.output: "../x" or "/x" would put the run elsewhere
+  if (r.name == "." || r.name == ".." || r.name.find_first_of(std::string("/\0", 2)) != std::string::npos)
+    throw ManifestError(x->run_params.source("name").describe() + ": 'name' = " + format_param_value(r.name) +
+                        " is not a plain folder name (no '/', not '.' or '..'): it names the run's folder inside "
+                        "run.output in [run]");
   if (r.name.empty()) r.name = m.file.stem().string();
   r.seed = x->run_params.get_int("seed");
   r.threads = static_cast<int>(x->run_params.get_int("threads"));

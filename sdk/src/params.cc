@@ -2,6 +2,7 @@
 #include "xplore/params.h"
 
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 namespace xplore {
@@ -129,10 +130,24 @@ std::string format_param_value(const ParamValue& v) {
     case 1: return std::to_string(std::get<std::int64_t>(v));
     case 2: return format_number(std::get<double>(v));
     case 3: {
+      // a TOML basic string: quotes, backslashes and control characters escaped
       std::string out = "\"";
       for (char c : std::get<std::string>(v)) {
-        if (c == '"' || c == '\\') out += '\\';
-        out += c;
+        const auto u = static_cast<unsigned char>(c);
+        if (c == '"' || c == '\\') {
+          out += '\\';
+          out += c;
+        } else if (c == '\n') {
+          out += "\\n";
+        } else if (c == '\t') {
+          out += "\\t";
+        } else if (u < 0x20 || u == 0x7f) {
+          char hex[8];
+          std::snprintf(hex, sizeof hex, "\\u%04x", u);
+          out += hex;
+        } else {
+          out += c;
+        }
       }
       return out + "\"";
     }
@@ -143,7 +158,10 @@ std::string format_param_value(const ParamValue& v) {
       if (t)
         for (const auto& [k, e] : t->entries()) {
           out += first ? " " : ", ";
-          out += k + " = " + format_param_value(e.value);
+          // a key that is not a bare TOML key is written as a string
+          const bool bare = !k.empty() && k.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
+                                                                "0123456789_-") == std::string::npos;
+          out += (bare ? k : format_param_value(k)) + " = " + format_param_value(e.value);
           first = false;
         }
       return out + (first ? "}" : " }");

@@ -14,3 +14,10 @@ add_test(NAME cli.disk_too_small_for_checkpoints_is_refused_at_start
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/disk_space.sh $<TARGET_FILE:xplore> ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny.toml
           ${CMAKE_CURRENT_BINARY_DIR}/disk_space)
 set_tests_properties(cli.disk_too_small_for_checkpoints_is_refused_at_start PROPERTIES LABELS cli TIMEOUT 120 SKIP_RETURN_CODE 77)
+
+# the bad-manifest corpus (issue 9): every case exits 2 with one error naming its file:line:column
+# and what was expected, and leaves no run folder
+add_test(NAME cli.bad_manifest_corpus
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_manifests.sh $<TARGET_FILE:xplore> ${CMAKE_CURRENT_SOURCE_DIR}/bad_manifests
+          ${CMAKE_CURRENT_BINARY_DIR}/bad_manifests)
+set_tests_properties(cli.bad_manifest_corpus PROPERTIES LABELS cli TIMEOUT 300)
