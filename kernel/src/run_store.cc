@@ -24,6 +24,19 @@ RunStore::RunStore(fs::path dir, Mode mode, std::int64_t resume_step) : dir_(std
     for (const char* f : {"metrics.csv", "manifest.resolved.toml", "log.txt"}) fs::remove(dir_ / f);
     fs::remove_all(dir_ / "checkpoints");
   }
+  if (mode == Mode::resume && resume_step == 0) {
+    // a resume from step 0 over checkpoints means none of them could be read: starting
+    // over would throw away the run's metrics, so refuse and leave the folder as it is
+    std::error_code ec;
+    std::size_t unreadable = 0;
+    for (const auto& e : fs::directory_iterator(dir_ / "checkpoints", ec))
+      if (e.path().extension() == ".ckpt") ++unreadable;
+    if (unreadable > 0)
+      throw std::runtime_error("none of the " + std::to_string(unreadable) + " checkpoints in " +
+                               (dir_ / "checkpoints").string() +
+                               " can be read (each reason is above); nothing was changed. Resuming would start the "
+                               "run over from step 0 and drop its metrics: move the checkpoints away to do that");
+  }
   fs::create_directories(dir_);
   if (mode == Mode::resume) {
     // keep the header and the rows up to the checkpoint's step; later rows are redone

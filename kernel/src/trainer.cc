@@ -402,12 +402,15 @@ TrainSummary Trainer::run_loop() {
 }
 
 std::optional<fs::path> latest_checkpoint(const fs::path& run_dir) {
-  for (const auto& p : checkpoints_newest_first(run_dir)) {
+  const auto all = checkpoints_newest_first(run_dir);
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const auto& p = all[i];
     try {
       ArchiveReader::parse(read_bytes(p));
       return p;
     } catch (const ArchiveError& e) {
-      std::fprintf(stderr, "warning: checkpoint %s is unreadable (%s); trying an older one\n", p.c_str(), e.what());
+      std::fprintf(stderr, "warning: checkpoint %s is unreadable (%s); %s\n", p.c_str(), e.what(),
+                   i + 1 < all.size() ? "trying the previous one" : "no older checkpoint is left");
     }
   }
   return std::nullopt;

@@ -116,6 +116,37 @@ ArchiveReader ArchiveReader::from(const ArchiveWriter& writer) {
   return r;
 }
 
+namespace {
+
+// Whether the entry table, read without trusting the checksum, runs past the end of the
+// `n` bytes: what a file cut short looks like (as against one with changed bytes).
+bool entries_run_past_end(std::span<const std::uint8_t> bytes) {
+  const std::size_t n = bytes.size();
+  std::size_t pos = sizeof kMagic;
+  auto skip = [&](std::uint64_t k) {
+    if (k > n - pos) return false;
+    pos += static_cast<std::size_t>(k);
+    return true;
+  };
+  auto read = [&](void* dst, std::size_t k) {
+    if (k > n - pos) return false;
+    std::memcpy(dst, bytes.data() + pos, k);
+    pos += k;
+    return true;
+  };
+  std::uint64_t count = 0;
+  if (!read(&count, 8)) return true;
+  for (std::uint64_t i = 0; i < count; ++i) {
+    std::uint32_t klen = 0;
+    std::uint8_t type = 0;
+    std::uint64_t blen = 0;
+    if (!read(&klen, 4) || !skip(klen) || !read(&type, 1) || !read(&blen, 8) || !skip(blen)) return true;
+  }
+  return n - pos < 4;  // no room left for the checksum
+}
+
+}  // namespace
+
 ArchiveReader ArchiveReader::parse(std::span<const std::uint8_t> bytes) {
   const std::size_t n = bytes.size();
   if (n < sizeof kMagic + 8 + 4) throw ArchiveError("archive truncated: " + std::to_string(n) + " bytes is shorter than a header");
@@ -123,11 +154,17 @@ ArchiveReader ArchiveReader::parse(std::span<const std::uint8_t> bytes) {
   std::uint32_t stored_crc;
   std::memcpy(&stored_crc, bytes.data() + n - 4, 4);
   const std::uint32_t actual_crc = crc32(bytes.first(n - 4));
-  if (stored_crc != actual_crc) throw ArchiveError("archive corrupt or truncated: checksum mismatch");
+  if (stored_crc != actual_crc) {
+    if (entries_run_past_end(bytes))
+      throw ArchiveError("archive truncated: its entries run past the end of its " + std::to_string(n) + " bytes");
+    throw ArchiveError("archive corrupt: checksum mismatch (its bytes were changed after it was written)");
+  }
 
   std::size_t pos = sizeof kMagic;
-  auto need = [&](std::size_t k) {
-    if (pos + k > n - 4) throw ArchiveError("archive corrupt: entry runs past the end at byte " + std::to_string(pos));
+  // pos <= n - 4 holds throughout, so n - 4 - pos cannot wrap; pos + k could, for a
+  // length near 2^64 in a damaged (or hand-made) file whose checksum still matches
+  auto need = [&](std::uint64_t k) {
+    if (k > n - 4 - pos) throw ArchiveError("archive corrupt: entry runs past the end at byte " + std::to_string(pos));
   };
   auto read = [&](void* dst, std::size_t k) {
     need(k);
