@@ -10,6 +10,7 @@ packages=(
   libegl-dev libegl-mesa0 libgl1-mesa-dri ffmpeg
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox
+  clang-14 libclang-rt-14-dev  # tests/fuzz: the libFuzzer targets
   file  # cpack -G DEB (packaging/debian.cmake) finds the ELF files with it
 )
 
