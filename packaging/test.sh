@@ -1,7 +1,51 @@
 #!/usr/bin/env bash
-# The README's test command: set up, build, and run the whole test suite with CTest.
+# The README's test command: set up, build, and run the whole test suite with CTest (the
+# libFuzzer targets among it, for XPLORE_FUZZ_SECONDS each); then build the unit tests again
+# under AddressSanitizer and UndefinedBehaviorSanitizer, in build-asan/, and run them there.
+# Arguments go to the first ctest; a run given any (a chosen subset) skips the sanitizer
+# step unless XPLORE_SANITIZE=1, and XPLORE_SANITIZE=0 skips it always.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$root/packaging/build.sh"
-cd "${XPLORE_BUILD_DIR:-$root/build}"
-exec ctest --output-on-failure -j "$(nproc)" "$@"
+jobs=$(nproc)
+status=0
+(cd "${XPLORE_BUILD_DIR:-$root/build}" && ctest --output-on-failure -j "$jobs" "$@") || status=$?
+
+sanitize=${XPLORE_SANITIZE:-$(($# == 0))}
+if [[ $sanitize != 1 ]]; then
+  exit "$status"
+fi
+
+# The sanitizer build: -O1 keeps Eigen fast enough to test and the build short. The MuJoCo
+# plugin is left out: its three unit tests would add a sixth to the build time, and
+# Fetch.SavedStateResumesBitForBit fails under these flags (no sanitizer report; it passes
+# in the Release build). Built: every other unit test, kernel_test (tensorboard, image
+# files), loader_test (the plugin loader over broken fixtures) and what they need, which
+# includes xplore and three plugins, so the bad-manifest corpus and the damaged-checkpoint
+# test run under the sanitizers too.
+start=$SECONDS
+asan=${XPLORE_ASAN_BUILD_DIR:-$root/build-asan}
+flags="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
+if [[ ! -f $asan/build.ninja ]]; then
+  cmake -S "$root" -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+    -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" -DCMAKE_SHARED_LINKER_FLAGS="$flags" \
+    -DCMAKE_MODULE_LINKER_FLAGS="$flags" -DXPLORE_EXCLUDE_PLUGINS=mujoco >/dev/null
+fi
+targets=()
+for source in "$root"/tests/unit/*_test.cc; do
+  name=$(basename "$source" .cc)
+  # a unit test of a plugin left out of the build has no target
+  ninja -C "$asan" -t query "$name" >/dev/null 2>&1 && targets+=("$name")
+done
+targets+=(kernel_test loader_test)
+cmake --build "$asan" -j "$jobs" --target "${targets[@]}"
+built=$((SECONDS - start))
+# left out of the run: an exact-float test whose sums round differently at -O1 (it passes in
+# the Release build; no sanitizer report), and the 40k-step SIGKILL resume test (minutes
+# under ASan; the damaged-checkpoint test resumes under the sanitizers instead)
+skip='^(Conv2d\.BackwardAccumulatesAndZeroGradClears|resume\.sigkill_then_resume_matches)$'
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=1 \
+  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ctest --test-dir "$asan" -L '^(unit|kernel|loader|cli|resume)$' -E "$skip" --output-on-failure -j "$jobs" || status=$?
+echo "sanitizers: ${#targets[@]} test programs built in ${built} s, run in $((SECONDS - start - built)) s (ASan + UBSan, $asan)"
+exit "$status"
