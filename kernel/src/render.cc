@@ -8,6 +8,7 @@
 #include <iterator>
 #include <stdexcept>
 
+#include "trainer.h"
 #include "video_writer.h"
 #include "xplore/archive.h"
 
@@ -59,7 +60,6 @@ RenderSummary render_episodes(Experiment& x, const std::optional<fs::path>& chec
   const auto& spec = x.spec;
   std::vector<float> obs(spec.observation.dim()), action(spec.action.dim());
   const int limit = o.max_steps > 0 ? std::min(o.max_steps, spec.max_episode_steps) : spec.max_episode_steps;
-  const Rng seeds = x.root.derive("eval");  // the trainer's evaluation episodes
   RenderSummary s;
   Frame frame;
   auto draw = [&] {
@@ -68,8 +68,7 @@ RenderSummary render_episodes(Experiment& x, const std::optional<fs::path>& chec
     video.add(frame);
   };
   for (int e = 0; e < o.episodes; ++e) {
-    Rng episode_seed = seeds.derive(static_cast<std::uint64_t>(e));
-    env.reset(episode_seed.next_u64(), obs);
+    env.reset(evaluation_seed(x.root, e), obs);
     draw();
     double ret = 0;
     float success = std::nanf("");

@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "run_reader.h"
+#include "shell_quote.h"
 
 namespace fs = std::filesystem;
 
@@ -38,12 +39,6 @@ pid_t spawn(const std::vector<std::string>& args) {
     _exit(127);
   }
   return pid;
-}
-
-std::string shell_quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
 }
 
 }  // namespace

@@ -146,17 +146,15 @@ EvalResult Trainer::evaluate(const std::function<void(std::span<const float>, st
   Env& env = *x_.eval_env;
   const auto& spec = x_.spec;
   std::vector<float> obs(spec.observation.dim()), action(spec.action.dim());
-  const Rng seeds = x_.root.derive("eval");
   double sum = 0, sum_sq = 0, successes = 0, success_known = 0;
   std::int64_t skipped = 0;
   const auto n = x_.trainer.eval_episodes;
   for (std::int64_t k = 0; k < n; ++k) {
-    Rng episode_seed = seeds.derive(static_cast<std::uint64_t>(k));
     double ret = 0;
     float success = std::nanf("");
     std::string bad;
     try {
-      env.reset(episode_seed.next_u64(), obs);
+      env.reset(evaluation_seed(x_.root, k), obs);
       bad = non_finite(0.0f, obs);
       for (int t = 0; t < spec.max_episode_steps && bad.empty(); ++t) {
         policy(obs, action);
@@ -414,6 +412,10 @@ std::optional<fs::path> latest_checkpoint(const fs::path& run_dir) {
     }
   }
   return std::nullopt;
+}
+
+std::uint64_t evaluation_seed(const Rng& root, std::int64_t k) {
+  return root.derive("eval").derive(static_cast<std::uint64_t>(k)).next_u64();
 }
 
 std::int64_t checkpoint_step(const fs::path& checkpoint) {

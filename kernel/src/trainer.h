@@ -83,6 +83,10 @@ class Trainer {
 // newest is corrupt (each refusal is reported on stderr). Empty when there is none.
 std::optional<std::filesystem::path> latest_checkpoint(const std::filesystem::path& run_dir);
 
+// The reset seed of evaluation episode k: the same at every evaluation of a run, and the
+// same for `xplore render`, so a rendered episode is the evaluated one.
+std::uint64_t evaluation_seed(const Rng& root, std::int64_t k);
+
 // The step a checkpoint was written at (the file must be a readable checkpoint).
 std::int64_t checkpoint_step(const std::filesystem::path& checkpoint);
 

@@ -8,20 +8,12 @@
 #include <stdexcept>
 
 #include "image_files.h"
+#include "shell_quote.h"
 
 namespace fs = std::filesystem;
 
 namespace xplore::kernel {
 namespace {
-
-std::string shell_quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) {
-    if (c == '\'') out += "'\\''";
-    else out += c;
-  }
-  return out + "'";
-}
 
 void write_bytes(const fs::path& file, const std::vector<std::uint8_t>& bytes) {
   std::ofstream out(file, std::ios::binary | std::ios::trunc);
