@@ -26,7 +26,10 @@ ParamSchema trainer_schema() {
   s.add_int("updates_per_train", 1, "learner and explorer updates per training step").range(1, 1000);
   s.add_int("batch_size", 128, "rows in every learner batch").range(1, 1 << 20);
   s.add_int("replay_capacity", 1000000, "transitions kept per actor stream").range(1, 1e10);
-  s.add_int("eval_every", 5000, "iterations between evaluations (and metrics rows)").range(1, 1e12);
+  s.add_int("eval_every", 5000,
+            "iterations between evaluations (and metrics rows); 0: no evaluation, and one metrics row at the last "
+            "step with its evaluation columns empty")
+      .range(0, 1e12);
   s.add_int("eval_episodes", 10, "greedy episodes per evaluation and policy").range(1, 100000);
   s.add_int("checkpoint_every", 0,
             "iterations between checkpoints (0: none); written at the first iteration after that where the run "

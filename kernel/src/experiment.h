@@ -31,7 +31,7 @@ struct TrainerSettings {
   std::int64_t updates_per_train = 1;
   std::int64_t batch_size = 128;
   std::int64_t replay_capacity = 0;  // per actor stream
-  std::int64_t eval_every = 0;
+  std::int64_t eval_every = 0;        // 0: no evaluation, one metrics row at the end
   std::int64_t eval_episodes = 10;
   std::int64_t checkpoint_every = 0;  // 0: no checkpoints
   bool progress = true;

@@ -130,6 +130,7 @@ std::vector<fs::path> as_paths(const std::vector<std::string>& v) { return {v.be
 void print_summary(const TrainSummary& s, const fs::path& dir) {
   std::printf("\ndone: %lld steps in %.1f s (%.0f steps/s)\n", static_cast<long long>(s.steps), s.wall_seconds,
               static_cast<double>(s.steps) / std::max(1e-9, s.wall_seconds));
+  if (s.final_eval.empty()) std::printf("  no evaluation (trainer.eval_every = 0)\n");
   for (const auto& [who, e] : s.final_eval) {
     std::printf("  final evaluation, %-10s return %8.1f +/- %.1f", who.c_str(), e.mean_return, e.std_return);
     if (!std::isnan(e.success_rate)) std::printf("  success %.0f%%", 100 * e.success_rate);

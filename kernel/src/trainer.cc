@@ -192,7 +192,7 @@ EvalResult Trainer::evaluate(const std::function<void(std::span<const float>, st
   return e;
 }
 
-void Trainer::evaluate_and_record() {
+void Trainer::evaluate_and_record(bool with_eval) {
   const auto policies = x_.explorer->eval_policies();
   std::vector<std::pair<std::string, double>> row;
   const double wall = wall_before_ + std::chrono::duration<double>(Clock::now() - start_).count();
@@ -209,14 +209,18 @@ void Trainer::evaluate_and_record() {
   }
   row.emplace_back("train_return", train_return);
   summary_.final_eval.clear();
-  const EvalResult main = evaluate([&](auto obs, auto act) { x_.learner->act(obs, ActMode::greedy, act); });
-  summary_.final_eval.emplace_back("learner", main);
+  // without evaluation the row keeps the same columns, empty (NaN) where they would be
+  const EvalResult none{std::nan(""), std::nan(""), std::nan("")};
+  const EvalResult main =
+      with_eval ? evaluate([&](auto obs, auto act) { x_.learner->act(obs, ActMode::greedy, act); }) : none;
+  if (with_eval) summary_.final_eval.emplace_back("learner", main);
   row.emplace_back("eval_return", main.mean_return);
   row.emplace_back("eval_return_std", main.std_return);
   row.emplace_back("eval_success", main.success_rate);
   for (int p = 0; p < static_cast<int>(policies.size()); ++p) {
-    const EvalResult e = evaluate([&](auto obs, auto act) { x_.explorer->eval_act(p, obs, act); });
-    summary_.final_eval.emplace_back(policies[p], e);
+    const EvalResult e =
+        with_eval ? evaluate([&](auto obs, auto act) { x_.explorer->eval_act(p, obs, act); }) : none;
+    if (with_eval) summary_.final_eval.emplace_back(policies[p], e);
     row.emplace_back(policies[p] + "/eval_return", e.mean_return);
     row.emplace_back(policies[p] + "/eval_success", e.success_rate);
   }
@@ -229,6 +233,15 @@ void Trainer::evaluate_and_record() {
   store_.append_metrics(row);
 
   char line[256];
+  if (!with_eval) {
+    std::snprintf(line, sizeof line, "end  step %lld  train return %.1f  (no evaluation: trainer.eval_every = 0)",
+                  static_cast<long long>(step_), train_return);
+    store_.log(line);
+    if (tty_) std::printf("\r\033[K");
+    std::printf("%s\n", line);
+    std::fflush(stdout);
+    return;
+  }
   std::snprintf(line, sizeof line, "eval  step %lld  return %.1f +/- %.1f", static_cast<long long>(step_),
                 main.mean_return, main.std_return);
   std::string text = line;
@@ -382,7 +395,8 @@ TrainSummary Trainer::run_loop() {
       }
     }
 
-    if (step_ % tr.eval_every == 0 || step_ == tr.total_steps) evaluate_and_record();
+    if (tr.eval_every > 0 && (step_ % tr.eval_every == 0 || step_ == tr.total_steps)) evaluate_and_record();
+    else if (tr.eval_every == 0 && step_ == tr.total_steps) evaluate_and_record(/*with_eval=*/false);
     // the last step is always checkpointed, so the final policy can be rendered or reloaded
     const bool due = step_ >= next_checkpoint_ || step_ == tr.total_steps;
     if (tr.checkpoint_every > 0 && due && can_checkpoint_now()) {

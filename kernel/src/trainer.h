@@ -54,7 +54,9 @@ class Trainer {
   TrainSummary run_loop();
   void reset_actor(std::size_t i);
   void act_and_store(std::size_t i);
-  void evaluate_and_record();
+  // Appends a metrics row; with `with_eval` false (trainer.eval_every = 0) no evaluation
+  // episode runs and the evaluation columns are left empty.
+  void evaluate_and_record(bool with_eval = true);
   EvalResult evaluate(const std::function<void(std::span<const float>, std::span<float>)>& policy);
   bool can_checkpoint_now() const;
   void write_checkpoint();
