@@ -31,3 +31,11 @@ if(TARGET minatar)
             ${CMAKE_CURRENT_BINARY_DIR}/paper_pixel_games --set learner.hidden=16 --set learner.conv_filters=4)
   set_tests_properties(experiment.paper_pixel_games PROPERTIES LABELS experiment TIMEOUT 600)
 endif()
+
+# the RLtools-settings TD3 manifest of the speed check (issue 6) runs end to end and writes
+# a sane last row (10000 steps, 50 episodes, finite losses, no evaluation); its speed is
+# measured by tests/bench/pendulum_td3_speed.sh, never asserted here
+add_test(NAME experiment.bench_pendulum_td3_rltools
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/pendulum_td3_rltools.sh $<TARGET_FILE:xplore>
+          ${PROJECT_SOURCE_DIR}/experiments/bench/pendulum_td3_rltools.toml ${CMAKE_CURRENT_BINARY_DIR}/pendulum_td3_rltools)
+set_tests_properties(experiment.bench_pendulum_td3_rltools PROPERTIES LABELS experiment TIMEOUT 300)

@@ -7,6 +7,14 @@ add_test(NAME learning.pendulum_td3_cem
           ${CMAKE_CURRENT_BINARY_DIR}/pendulum_td3_cem eval_return -200)
 set_tests_properties(learning.pendulum_td3_cem PROPERTIES LABELS learning TIMEOUT 600)
 
+# TD3 (td3_cem's actor option) at RLtools' benchmark settings, the speed check's manifest,
+# also learns: one greedy evaluation (10 episodes) after its 10000 steps returns at least
+# -400 (seed 1: -121; seeds 1-8: -116 to -197; the untrained actor: -1306)
+add_test(NAME learning.pendulum_td3_rltools
+  COMMAND ${expect} $<TARGET_FILE:xplore> ${PROJECT_SOURCE_DIR}/experiments/bench/pendulum_td3_rltools.toml
+          ${CMAKE_CURRENT_BINARY_DIR}/pendulum_td3_rltools eval_return -400 --set trainer.eval_every=10000)
+set_tests_properties(learning.pendulum_td3_rltools PROPERTIES LABELS learning TIMEOUT 300)
+
 # (the quickstart, a sweep, is checked in tests/sweep)
 
 # dueling double DQN with epsilon-greedy solves CartPole-v1: an evaluation (10 greedy
