@@ -14,6 +14,9 @@ add_library(xplore_sdk SHARED
   src/nn/cem.cc
   src/nn/conv.cc
   src/nn/gemm.cc
+  src/nn/gemm_avx512.cc
+  src/nn/gemm_eigen.cc
+  src/nn/parallel.cc
   src/nn/mlp.cc
   src/nn/optim.cc
 )
@@ -21,7 +24,7 @@ add_library(xplore::sdk ALIAS xplore_sdk)
 target_include_directories(xplore_sdk PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(xplore_sdk PRIVATE Eigen3::Eigen)
+target_link_libraries(xplore_sdk PRIVATE Eigen3::Eigen Threads::Threads)
 set_target_properties(xplore_sdk PROPERTIES
   OUTPUT_NAME xplore_sdk
   VERSION ${PROJECT_VERSION}

@@ -29,3 +29,14 @@ target_link_libraries(checkpoint_bench PRIVATE xplore_kernel benchmark::benchmar
 # FLOP/s of the SDK's convolution and of MinAtar's Q-network, against the measured FMA peak
 add_executable(conv_bench conv_bench.cc)
 target_link_libraries(conv_bench PRIVATE xplore::sdk benchmark::benchmark)
+
+# the QXplore/TD3-CEM hot path: network steps, CEM, and whole iterations through the kernel
+# and the plugins of this build, against the measured FMA peak (compare_pytorch.sh runs the
+# PyTorch peer beside it)
+if(TARGET mujoco AND TARGET td3_cem AND TARGET qxplore)
+  add_executable(nn_bench nn_bench.cc)
+  target_link_libraries(nn_bench PRIVATE xplore_kernel benchmark::benchmark)
+  target_compile_definitions(nn_bench PRIVATE XPLORE_PLUGIN_DIR="${XPLORE_PLUGIN_OUTPUT_DIR}"
+                                              XPLORE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(nn_bench mujoco td3_cem qxplore)
+endif()

@@ -239,14 +239,13 @@ void Conv2d::reserve(int rows) {
   grow(out_, static_cast<std::size_t>(pixels * f));
   grow(delta_, static_cast<std::size_t>(pixels * f));
   // the three products of forward and backward, as gemm_add sees them, at every batch size
-  // up to rows: Eigen's blocking sizes do not grow monotonically with the problem, and a
-  // smaller batch can want larger blocks
+  // up to rows (a kernel's workspace need not grow monotonically with the problem)
   std::size_t ws = 0;
   for (Index r = 1; r <= rows; ++r) {
     const Index m = r * per_image;
-    if (!is_gemv(m, f, false, true, d, d, f)) ws = std::max(ws, gemm_workspace(m, f, d));
-    if (!is_gemv(d, f, true, false, d, f, f)) ws = std::max(ws, gemm_workspace(d, f, m));
-    if (!is_gemv(m, d, false, false, f, d, d)) ws = std::max(ws, gemm_workspace(m, d, f));
+    if (!is_gemv(m, f, false, true, d, d, f)) ws = std::max(ws, gemm_workspace(m, f, d, true));
+    if (!is_gemv(d, f, true, false, d, f, f)) ws = std::max(ws, gemm_workspace(d, f, m, false));
+    if (!is_gemv(m, d, false, false, f, d, d)) ws = std::max(ws, gemm_workspace(m, d, f, false));
   }
   grow(gemm_ws_, ws);
   reserved_rows_ = rows;

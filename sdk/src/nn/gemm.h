@@ -1,6 +1,10 @@
-// The SDK's one matrix-product path (internal to libxplore_sdk): row-major float GEMM
-// through Eigen 3.4's own kernel with packing blocks in a caller-owned workspace, so a
-// warm layer allocates nothing. Used by Mlp and Conv2d.
+// The SDK's one matrix-product path (internal to libxplore_sdk): row-major float GEMM.
+// With AVX-512 (gemm_avx512.cc) a register-blocked kernel of our own, 12 (or 8 or 4) rows
+// by 32 columns, over A packed in 12-row panels and B read in place or transposed once
+// into a caller-owned buffer; elsewhere Eigen 3.4's kernel (gemm_eigen.cc). Every output
+// value is one chain of fused multiply-adds in k order (per k block of 256), so a
+// product's result does not depend on the thread count or on how its rows are split. A
+// warm caller allocates nothing. Used by Mlp and Conv2d.
 #pragma once
 
 #include <cstddef>
@@ -13,17 +17,67 @@ using Index = std::ptrdiff_t;  // Eigen::Index
 // Grows a buffer to at least n values; never shrinks, so a warm buffer is never reallocated.
 void grow(std::vector<float>& v, std::size_t n);
 
-// c (m x n, leading dimension ldc) += op(a) * op(b), everything row-major; op(a) is m x k
-// (a is stored k x m when ta), op(b) is k x n (b is stored n x k when tb). Matrix-vector
-// shapes go to Eigen's GEMV; the rest to Eigen's GEMM kernel with blocks in `workspace`
-// (grown when too small).
+// op(A) (m x k) made ready for products with any number of B's: packed 12-row panels
+// (AVX-512) or a view of the caller's A (Eigen: element (i, kk) at data[i * ld + kk], or
+// data[kk * ld + i] when transposed).
+struct PreparedA {
+  const float* data = nullptr;
+  Index ld = 0;
+  bool transposed = false;
+  bool packed = false;
+  Index m = 0, k = 0;
+};
+
+// op(B) (k x n) made ready for products with any number of A's: element (kk, j) at
+// data[kk * ld + j], or data[j * ld + kk] when transposed (only the Eigen path keeps a
+// transposed B; the AVX-512 path transposes it into the storage).
+struct PreparedB {
+  const float* data = nullptr;
+  Index ld = 0;
+  bool transposed = false;
+  Index k = 0, n = 0;
+};
+
+// op(a) is m x k (a is stored k x m when ta); `storage` holds the panels when made.
+PreparedA prepare_a(Index m, Index k, const float* a, Index lda, bool ta, std::vector<float>& storage);
+// op(b) is k x n (b is stored n x k when tb); `storage` holds the copy when one is made.
+PreparedB prepare_b(Index k, Index n, const float* b, Index ldb, bool tb, std::vector<float>& storage);
+
+// Floats of storage prepare_a / prepare_b need (0 when they keep a view).
+std::size_t prepared_a_floats(Index m, Index k);
+std::size_t prepared_b_floats(Index k, Index n, bool tb);
+
+// What happens to c: c = [c +] op(a) op(b) [+ row_bias[i]] [+ col_bias[j]], then ReLU when
+// asked, then zero wherever keep_positive (laid out like c, same ldc) is not > 0 (ReLU's
+// derivative in a backward pass). Without accumulate, c's old values are never read.
+struct Epilogue {
+  bool accumulate = true;
+  const float* row_bias = nullptr;  // m values
+  const float* col_bias = nullptr;  // n values
+  bool relu = false;
+  const float* keep_positive = nullptr;
+};
+
+// c (m x n, leading dimension ldc) per the epilogue, everything row-major. Row blocks of c
+// are shared among up to `threads` threads.
+void gemm(const PreparedA& a, const PreparedB& b, float* c, Index ldc, const Epilogue& epilogue, int threads = 1);
+
+// The same with A given as it is: each 12-row panel is packed by the thread that uses it.
+void gemm(Index m, const float* a, Index lda, bool ta, const PreparedB& b, float* c, Index ldc,
+          const Epilogue& epilogue, int threads = 1);
+
+// c += op(a) * op(b) in one call: prepare_b into `workspace` (grown when too small), then
+// gemm. Matrix-vector shapes take a matrix-vector path.
 void gemm_add(Index m, Index n, Index k, const float* a, Index lda, bool ta, const float* b, Index ldb, bool tb,
-              float* c, Index ldc, std::vector<float>& workspace);
+              float* c, Index ldc, std::vector<float>& workspace, int threads = 1);
+
+// Floats of workspace gemm_add needs for an m x n x k product with these transposes.
+std::size_t gemm_workspace(Index m, Index n, Index k, bool tb = true);
 
 // True when gemm_add takes a matrix-vector path for these arguments (no workspace).
 bool is_gemv(Index m, Index n, bool ta, bool tb, Index lda, Index ldb, Index ldc);
 
-// Floats of workspace gemm_add's GEMM path needs for an m x n x k product.
-std::size_t gemm_workspace(Index m, Index n, Index k);
+// Matrix-vector products, shared by both paths: c (m, contiguous) += op(a) * b (k, contiguous)
+void gemv_add(Index m, Index k, const float* a, Index lda, bool ta, const float* b, float* c);
 
 }  // namespace xplore::nn::detail

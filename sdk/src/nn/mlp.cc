@@ -3,6 +3,7 @@
 #include "xplore/nn/mlp.h"
 
 #include "gemm.h"
+#include "parallel.h"
 
 // GCC 12 warns about _mm512_undefined_ps inside its own AVX-512 headers (a false positive),
 // and Eigen 3.4 has unused variables when it is not included as a system header
@@ -179,10 +180,21 @@ std::span<const float> Mlp::forward(const float* x, int rows) {
     const std::size_t n = static_cast<std::size_t>(rows) * out;
     grow(acts_[l + 1], n);
     float* y = acts_[l + 1].data();
-    fill_rows(y, rows, params_.data() + b_offset_[l], out);
-    gemm_add(rows, out, in, acts_[l].data(), in, false, params_.data() + w_offset_[l], in, true, y,
-             out, gemm_ws_);
-    apply_activation(l + 1 == layers ? output_ : hidden_, {y, n});
+    const float* w = params_.data() + w_offset_[l];
+    const float* b = params_.data() + b_offset_[l];
+    const Activation act = l + 1 == layers ? output_ : hidden_;
+    if (detail::is_gemv(rows, out, false, true, in, in, out)) {
+      fill_rows(y, rows, b, out);
+      detail::gemv_add(rows == 1 ? out : rows, in, rows == 1 ? w : acts_[l].data(), in, false,
+                       rows == 1 ? acts_[l].data() : w, y);
+      apply_activation(act, {y, n});
+      continue;
+    }
+    // y = x W^T + b, the ReLU fused into the product's stores
+    const auto wt = detail::prepare_b(in, out, w, in, true, gemm_ws_);
+    const detail::Epilogue e{.accumulate = false, .col_bias = b, .relu = act == Activation::relu};
+    detail::gemm(rows, acts_[l].data(), in, false, wt, y, out, e, threads_);
+    if (act != Activation::relu) apply_activation(act, {y, n});
   }
   return {acts_[layers].data(), static_cast<std::size_t>(rows) * sizes_.back()};
 }
@@ -209,7 +221,7 @@ void Mlp::backward(const float* dy, float* dx) {
 
     // dW += delta^T a; db += column sums of delta
     gemm_add(out, in, rows, delta_.data(), out, true, a, in, false, grads_.data() + w_offset_[l],
-             in, gemm_ws_);
+             in, gemm_ws_, threads_);
     float* db = grads_.data() + b_offset_[l];
     for (Index r = 0; r < rows; ++r) {
       const float* d = delta_.data() + r * out;
@@ -219,19 +231,32 @@ void Mlp::backward(const float* dy, float* dx) {
     // delta of the layer below = (delta W) * f'(its output)
     if (l > 0) {
       const std::size_t n = static_cast<std::size_t>(rows) * in;
-      std::fill_n(delta_next_.data(), n, 0.0f);
-      gemm_add(rows, in, out, delta_.data(), out, false, w, in, false, delta_next_.data(), in,
-               gemm_ws_);
-      multiply_derivative(hidden_, delta_next_.data(), a, n);
+      if (detail::is_gemv(rows, in, false, false, out, in, in)) {
+        std::fill_n(delta_next_.data(), n, 0.0f);
+        gemm_add(rows, in, out, delta_.data(), out, false, w, in, false, delta_next_.data(), in, gemm_ws_);
+        multiply_derivative(hidden_, delta_next_.data(), a, n);
+      } else {
+        // ReLU's derivative is fused into the product's stores; the others follow it
+        const bool relu = hidden_ == Activation::relu;
+        const detail::Epilogue e{.accumulate = false, .keep_positive = relu ? a : nullptr};
+        detail::gemm(rows, delta_.data(), out, false, detail::prepare_b(out, in, w, in, false, gemm_ws_),
+                     delta_next_.data(), in, e, threads_);
+        if (!relu) multiply_derivative(hidden_, delta_next_.data(), a, n);
+      }
       std::swap(delta_, delta_next_);
     } else if (dx) {
       std::fill_n(dx, static_cast<std::size_t>(rows) * in, 0.0f);
-      gemm_add(rows, in, out, delta_.data(), out, false, w, in, false, dx, in, gemm_ws_);
+      gemm_add(rows, in, out, delta_.data(), out, false, w, in, false, dx, in, gemm_ws_, threads_);
     }
   }
 }
 
 void Mlp::zero_grad() { std::fill(grads_.begin(), grads_.end(), 0.0f); }
+
+void Mlp::set_threads(int threads) {
+  if (threads < 1) throw std::invalid_argument("Mlp::set_threads: expected at least 1 thread, got " + std::to_string(threads));
+  threads_ = threads;
+}
 
 std::span<const float> Mlp::forward_grouped(const float* group_x, int groups, int group_dim,
                                             const float* row_x, int rows_per_group) {
@@ -244,12 +269,8 @@ std::span<const float> Mlp::forward_grouped(const float* group_x, int groups, in
   const int layers = static_cast<int>(sizes_.size()) - 1;
   const int row_dim = in - group_dim;
   const Index rows = static_cast<Index>(groups) * rows_per_group;
-  const Index out_dim = sizes_.back();
-  const Index chunk = std::min<Index>(rows, kGroupedChunk);
-  const int widest = *std::max_element(sizes_.begin() + 1, sizes_.end());
-  grow(infer_a_, static_cast<std::size_t>(chunk) * widest);
-  grow(infer_b_, static_cast<std::size_t>(chunk) * widest);
-  grow(infer_out_, static_cast<std::size_t>(rows) * out_dim);
+  grow(infer_out_, static_cast<std::size_t>(rows) * sizes_.back());
+  if (rows == 0) return {infer_out_.data(), 0};
 
   // first layer, shared part once per group: group_pre = b0 + group_x W0[:, :group_dim]^T
   const Index h = sizes_[1];
@@ -259,35 +280,83 @@ std::span<const float> Mlp::forward_grouped(const float* group_x, int groups, in
   gemm_add(groups, h, group_dim, group_x, group_dim, false, w0, in, true, group_pre_.data(), h,
            gemm_ws_);
 
-  // the rows go through the whole network a chunk at a time, so the layer outputs stay in
-  // cache however many candidates there are
-  for (Index first = 0; first < rows; first += chunk) {
-    const Index n = std::min(chunk, rows - first);
-    float* out_rows = infer_out_.data() + first * out_dim;
-
-    // first layer per row: y = group_pre[group] + row_x W0[:, group_dim:]^T
-    float* y = layers == 1 ? out_rows : infer_a_.data();
-    for (Index r = 0; r < n; ++r)
-      std::memcpy(y + r * h, group_pre_.data() + ((first + r) / rows_per_group) * h,
-                  h * sizeof(float));
-    gemm_add(n, h, row_dim, row_x + first * row_dim, row_dim, false, w0 + group_dim, in, true, y,
-             h, gemm_ws_);
-    apply_activation(layers == 1 ? output_ : hidden_, {y, static_cast<std::size_t>(n * h)});
-
-    // the rest of the network, ping-ponging between the two chunk buffers
-    float* x = y;
-    for (int l = 1; l < layers; ++l) {
-      const Index lin = sizes_[l], lout = sizes_[l + 1];
-      const bool last = l + 1 == layers;
-      y = last ? out_rows : (x == infer_a_.data() ? infer_b_.data() : infer_a_.data());
-      fill_rows(y, n, params_.data() + b_offset_[l], lout);
-      gemm_add(n, lout, lin, x, lin, false, params_.data() + w_offset_[l], lin, true, y, lout,
-               gemm_ws_);
-      apply_activation(last ? output_ : hidden_, {y, static_cast<std::size_t>(n * lout)});
-      x = y;
-    }
+  // every layer's weights packed once for all chunks: layer 0's row part, then W1, W2, ...
+  panels_.resize(static_cast<std::size_t>(layers));
+  panel_data_.resize(static_cast<std::size_t>(layers));
+  for (int l = 0; l < layers; ++l) {
+    const Index lin = l == 0 ? row_dim : sizes_[l];
+    const Index ld = sizes_[l];
+    const float* w = params_.data() + w_offset_[l] + (l == 0 ? group_dim : 0);
+    const auto i = static_cast<std::size_t>(l);
+    panel_data_[i] = detail::prepare_a(sizes_[l + 1], lin, w, ld, false, panels_[i]).data;
   }
-  return {infer_out_.data(), static_cast<std::size_t>(rows) * out_dim};
+
+  // the rows go through the whole network a chunk at a time, so the layer outputs stay in
+  // cache however many candidates there are; chunks are shared among the threads, or, when
+  // there are fewer chunks than threads, each chunk's products are
+  const Index chunk = std::min<Index>(rows, kGroupedChunk);
+  const int chunks = static_cast<int>((rows + chunk - 1) / chunk);
+  const int workers = std::min(threads_, chunks);
+  if (chunk_scratch_.size() < static_cast<std::size_t>(workers)) chunk_scratch_.resize(static_cast<std::size_t>(workers));
+  const int gemm_threads = chunks < threads_ ? threads_ : 1;
+  auto run_chunk = [&](int c, int worker) {
+    const Index first = static_cast<Index>(c) * chunk;
+    forward_chunk(chunk_scratch_[static_cast<std::size_t>(worker)], row_x, row_dim, rows_per_group, first,
+                  std::min(chunk, rows - first), gemm_threads);
+  };
+  detail::parallel_for(workers, chunks, run_chunk);
+  return {infer_out_.data(), static_cast<std::size_t>(rows) * sizes_.back()};
+}
+
+void Mlp::forward_chunk(ChunkScratch& s, const float* row_x, int row_dim, int rows_per_group, Index first, Index n,
+                        int gemm_threads) {
+  const int layers = static_cast<int>(sizes_.size()) - 1;
+  const int widest = *std::max_element(sizes_.begin() + 1, sizes_.end());
+  grow(s.rows_t, static_cast<std::size_t>(row_dim) * n);
+  grow(s.a, static_cast<std::size_t>(widest) * n);
+  grow(s.b, static_cast<std::size_t>(widest) * n);
+
+  // the chunk's row inputs, one feature per row
+  const float* x = row_x + first * row_dim;
+  for (Index r = 0; r < n; ++r)
+    for (int j = 0; j < row_dim; ++j) s.rows_t[j * n + r] = x[r * row_dim + j];
+
+  // first layer: y^T = group_pre[group]^T + W0[:, group_dim:] x^T, feature by feature
+  const Index h = sizes_[1];
+  float* y = s.a.data();
+  for (Index r0 = 0; r0 < n;) {
+    const Index group = (first + r0) / rows_per_group;
+    const Index r1 = std::min(n, (group + 1) * rows_per_group - first);
+    const float* pre = group_pre_.data() + group * h;
+    for (Index o = 0; o < h; ++o) std::fill(y + o * n + r0, y + o * n + r1, pre[o]);
+    r0 = r1;
+  }
+  auto panels = [&](int l) {
+    const Index lin = l == 0 ? row_dim : sizes_[l];
+    return detail::PreparedA{panel_data_[static_cast<std::size_t>(l)], 0, false, true, sizes_[l + 1], lin};
+  };
+  auto activate = [&](int l, float* out, const detail::Epilogue& e) {
+    const Activation act = l + 1 == layers ? output_ : hidden_;
+    const Index k = l == 0 ? row_dim : sizes_[l];
+    const float* in_t = l == 0 ? s.rows_t.data() : (out == s.a.data() ? s.b.data() : s.a.data());
+    detail::Epilogue fused = e;
+    fused.relu = act == Activation::relu;
+    detail::gemm(panels(l), detail::PreparedB{in_t, n, false, k, n}, out, n, fused, gemm_threads);
+    if (act != Activation::relu) apply_activation(act, {out, static_cast<std::size_t>(sizes_[l + 1] * n)});
+  };
+  activate(0, y, detail::Epilogue{.accumulate = true});
+
+  // the rest of the network, ping-ponging between the two buffers
+  for (int l = 1; l < layers; ++l) {
+    y = y == s.a.data() ? s.b.data() : s.a.data();
+    activate(l, y, detail::Epilogue{.accumulate = false, .row_bias = params_.data() + b_offset_[l]});
+  }
+
+  // back to one row per candidate
+  const Index out_dim = sizes_.back();
+  float* out_rows = infer_out_.data() + first * out_dim;
+  for (Index o = 0; o < out_dim; ++o)
+    for (Index r = 0; r < n; ++r) out_rows[r * out_dim + o] = y[o * n + r];
 }
 
 void Mlp::copy_from(const Mlp& src) {

@@ -11,6 +11,12 @@
 #pragma GCC diagnostic pop
 
 #include <algorithm>
+#if defined(__AVX512F__)
+#include <immintrin.h>
+// GCC 12: the same false positive inside its AVX-512 intrinsics, raised where they are inlined
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#endif
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -57,6 +63,26 @@ void Adam::step(std::span<float> params, std::span<const float> grads) {
   const auto sqrt_correction2 = static_cast<float>(std::sqrt(correction2));
 
   const float b1 = config_.beta1, b2 = config_.beta2, eps = config_.eps;
+#if defined(__AVX512F__)
+  // 16 at a time, the tail under a mask: every element takes the same instructions
+  const __m512 vb1 = _mm512_set1_ps(b1), vb2 = _mm512_set1_ps(b2), va1 = _mm512_set1_ps(1.0f - b1),
+               va2 = _mm512_set1_ps(1.0f - b2), vstep = _mm512_set1_ps(step_size),
+               vc2 = _mm512_set1_ps(sqrt_correction2), veps = _mm512_set1_ps(eps);
+  const std::size_t n = m_.size();
+  for (std::size_t i = 0; i < n; i += 16) {
+    const __mmask16 k = n - i >= 16 ? __mmask16(0xffff) : __mmask16((1u << (n - i)) - 1u);
+    const __m512 g = _mm512_maskz_loadu_ps(k, grads.data() + i);
+    const __m512 m = _mm512_add_ps(_mm512_mul_ps(vb1, _mm512_maskz_loadu_ps(k, m_.data() + i)), _mm512_mul_ps(va1, g));
+    const __m512 v = _mm512_add_ps(_mm512_mul_ps(vb2, _mm512_maskz_loadu_ps(k, v_.data() + i)),
+                                   _mm512_mul_ps(va2, _mm512_mul_ps(g, g)));
+    const __m512 denom = _mm512_add_ps(_mm512_div_ps(_mm512_sqrt_ps(v), vc2), veps);
+    const __m512 p = _mm512_sub_ps(_mm512_maskz_loadu_ps(k, params.data() + i),
+                                   _mm512_div_ps(_mm512_mul_ps(vstep, m), denom));
+    _mm512_mask_storeu_ps(m_.data() + i, k, m);
+    _mm512_mask_storeu_ps(v_.data() + i, k, v);
+    _mm512_mask_storeu_ps(params.data() + i, k, p);
+  }
+#else
   Block p, g, m, v;
   for (std::size_t i = 0; i < m_.size(); i += kBlock) {
     const std::size_t len = std::min(kBlock, m_.size() - i);
@@ -71,6 +97,7 @@ void Adam::step(std::span<float> params, std::span<const float> grads) {
     store_block(m, m_.data() + i, len);
     store_block(v, v_.data() + i, len);
   }
+#endif
 }
 
 void Adam::save(ArchiveWriter& out, std::string_view name) const {

@@ -53,6 +53,12 @@ class Mlp {
   // Sets grads() to zero.
   void zero_grad();
 
+  // Threads that share this network's matrix products (1: the calling thread alone, the
+  // default). Results do not depend on it: each output value is computed by one thread in
+  // one fixed order, whichever thread that is.
+  void set_threads(int threads);
+  int threads() const { return threads_; }
+
   // Inference for grouped inputs whose first `group_dim` features are shared by
   // `rows_per_group` consecutive rows (CEM: one state, many candidate actions). The
   // first layer's product with the shared part is done once per group. Input row r is
@@ -78,13 +84,24 @@ class Mlp {
   Activation hidden_ = Activation::relu, output_ = Activation::identity;
   std::vector<float> params_, grads_;
   std::vector<std::size_t> w_offset_, b_offset_;
+  int threads_ = 1;
   int rows_ = -1;                          // rows of the last forward; -1 before any
   std::vector<std::vector<float>> acts_;   // acts_[0] = input copy, acts_[l+1] = layer l out
   std::vector<float> delta_, delta_next_;  // backward scratch
-  std::vector<float> group_pre_;           // forward_grouped scratch
-  std::vector<float> infer_a_, infer_b_;   // forward_grouped chunk outputs (ping-pong)
-  std::vector<float> infer_out_;           // forward_grouped result
-  std::vector<float> gemm_ws_;             // packing blocks for the matrix products
+  // forward_grouped's scratch of one thread: a chunk's inputs and layer outputs, one
+  // feature per row (features x chunk rows)
+  struct ChunkScratch {
+    std::vector<float> rows_t, a, b;
+  };
+  void forward_chunk(ChunkScratch& s, const float* row_x, int row_dim, int rows_per_group, std::ptrdiff_t first,
+                     std::ptrdiff_t n, int gemm_threads);
+
+  std::vector<float> group_pre_;               // forward_grouped: the shared part per group
+  std::vector<std::vector<float>> panels_;     // forward_grouped: each layer's packed weights
+  std::vector<const float*> panel_data_;       // forward_grouped: where in panels_ they start
+  std::vector<ChunkScratch> chunk_scratch_;    // forward_grouped: one per thread
+  std::vector<float> infer_out_;               // forward_grouped result
+  std::vector<float> gemm_ws_;                 // transposed weights for the matrix products
 };
 
 // Applies an activation in place.

@@ -1,0 +1,339 @@
+// The AVX-512 GEMM of gemm.h: a 12 x 32 register-blocked kernel (24 accumulators) over
+// A packed 12 rows at a time and row-major B, in k blocks of 256.
+#include "gemm.h"
+
+#if defined(__AVX512F__)
+
+#include <immintrin.h>
+
+#include <algorithm>
+#include <cstdint>
+
+#include "parallel.h"
+
+// GCC 12 warns about _mm512_undefined_ps inside its own AVX-512 intrinsics (a false
+// positive, raised where they are inlined)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
+
+namespace xplore::nn::detail {
+namespace {
+
+constexpr Index kMr = 12;   // rows of c per kernel call
+constexpr Index kNr = 32;   // columns of c per kernel call: two vectors
+constexpr Index kKc = 256;  // k per pass: a packed A panel (12 KiB) stays in L1
+constexpr Index kLanes = 16;
+
+Index round_up(Index x, Index to) { return (x + to - 1) / to * to; }
+
+__mmask16 lanes_mask(Index n) { return n >= kLanes ? __mmask16(0xffff) : __mmask16((1u << n) - 1u); }
+
+// r[0..16) = the 16 x 16 tile whose row i is r[i], transposed in registers
+void transpose16(__m512 r[16]) {
+  __m512 t[16];
+  for (int i = 0; i < 16; i += 2) {
+    t[i] = _mm512_unpacklo_ps(r[i], r[i + 1]);
+    t[i + 1] = _mm512_unpackhi_ps(r[i], r[i + 1]);
+  }
+  for (int i = 0; i < 16; i += 4)
+    for (int h = 0; h < 2; ++h) {
+      const __m512d x = _mm512_castps_pd(t[i + h]), y = _mm512_castps_pd(t[i + 2 + h]);
+      r[i + 2 * h] = _mm512_castpd_ps(_mm512_unpacklo_pd(x, y));
+      r[i + 2 * h + 1] = _mm512_castpd_ps(_mm512_unpackhi_pd(x, y));
+    }
+  // now r[4q + w] holds, in each 128-bit lane L, elements (4q..4q+3, 4L + w): gather the
+  // lanes across groups of four rows
+  for (int w = 0; w < 4; ++w) {
+    const __m512 a = r[w], b = r[4 + w], c = r[8 + w], d = r[12 + w];
+    const __m512 ab_lo = _mm512_shuffle_f32x4(a, b, 0x44), ab_hi = _mm512_shuffle_f32x4(a, b, 0xee);
+    const __m512 cd_lo = _mm512_shuffle_f32x4(c, d, 0x44), cd_hi = _mm512_shuffle_f32x4(c, d, 0xee);
+    t[w] = _mm512_shuffle_f32x4(ab_lo, cd_lo, 0x88);
+    t[4 + w] = _mm512_shuffle_f32x4(ab_lo, cd_lo, 0xdd);
+    t[8 + w] = _mm512_shuffle_f32x4(ab_hi, cd_hi, 0x88);
+    t[12 + w] = _mm512_shuffle_f32x4(ab_hi, cd_hi, 0xdd);
+  }
+  for (int i = 0; i < 16; ++i) r[i] = t[i];
+}
+
+// rows [i0, i0 + rows) and k [k0, k0 + kc) of op(a) into panel[kk * kMr + r], rows past
+// `rows` zero
+void pack_a(const float* a, Index lda, bool ta, Index i0, Index rows, Index k0, Index kc, float* panel) {
+  const __mmask16 row_mask = lanes_mask(rows), panel_mask = lanes_mask(kMr);
+  if (ta) {  // op(a)(i, kk) = a[kk * lda + i]: each k holds the rows side by side
+    for (Index kk = 0; kk < kc; ++kk)
+      _mm512_mask_storeu_ps(panel + kk * kMr, panel_mask,
+                            _mm512_maskz_loadu_ps(row_mask, a + (k0 + kk) * lda + i0));
+    return;
+  }
+  // op(a)(i, kk) = a[i * lda + kk]: 16 k of every row at a time, transposed in registers
+  Index kk = 0;
+  for (; kk + kLanes <= kc; kk += kLanes) {
+    __m512 r[16];
+    for (Index q = 0; q < 16; ++q)
+      r[q] = q < rows ? _mm512_loadu_ps(a + (i0 + q) * lda + k0 + kk) : _mm512_setzero_ps();
+    transpose16(r);
+    for (Index q = 0; q < 16; ++q) _mm512_mask_storeu_ps(panel + (kk + q) * kMr, panel_mask, r[q]);
+  }
+  for (; kk < kc; ++kk)
+    for (Index r = 0; r < kMr; ++r) panel[kk * kMr + r] = r < rows ? a[(i0 + r) * lda + k0 + kk] : 0.0f;
+}
+
+// What one kernel call does with its sums (see Epilogue): row_bias is at the call's first
+// row, col_bias at its first column
+struct Store {
+  bool load_c;
+  const float* row_bias;
+  const float* col_bias;
+  bool relu;
+  const float* keep;  // at the call's first row and column, rows ldc apart
+};
+
+// c[0..MR) x [0..32) = [c +] panel (MR x kc) * b (kc x 32 at stride ldb) [+ biases], ReLU;
+// only `rows` rows of c are written; kFull: all 32 columns are there (else the masks say
+// which)
+template <int MR, bool kFull>
+void kernel(Index kc, const float* panel, const float* b, Index ldb, __mmask16 m0, __mmask16 m1, float* c,
+            Index ldc, Index rows, const Store& store) {
+  __m512 acc0[MR], acc1[MR];
+#pragma GCC unroll 12
+  for (int r = 0; r < MR; ++r) acc0[r] = acc1[r] = _mm512_setzero_ps();
+  for (Index kk = 0; kk < kc; ++kk) {
+    const __m512 b0 = kFull ? _mm512_loadu_ps(b) : _mm512_maskz_loadu_ps(m0, b);
+    const __m512 b1 = kFull ? _mm512_loadu_ps(b + kLanes) : _mm512_maskz_loadu_ps(m1, b + kLanes);
+#pragma GCC unroll 12
+    for (int r = 0; r < MR; ++r) {
+      const __m512 x = _mm512_set1_ps(panel[r]);
+      acc0[r] = _mm512_fmadd_ps(x, b0, acc0[r]);
+      acc1[r] = _mm512_fmadd_ps(x, b1, acc1[r]);
+    }
+    b += ldb;
+    panel += kMr;
+  }
+  auto load = [&](const float* p, __mmask16 m) { return kFull ? _mm512_loadu_ps(p) : _mm512_maskz_loadu_ps(m, p); };
+  const __m512 zero = _mm512_setzero_ps();
+  const __m512 cb0 = store.col_bias ? load(store.col_bias, m0) : zero;
+  const __m512 cb1 = store.col_bias ? load(store.col_bias + kLanes, m1) : zero;
+#pragma GCC unroll 12
+  for (int r = 0; r < MR; ++r) {
+    if (r >= rows) break;
+    float* row = c + r * ldc;
+    __m512 v0 = acc0[r], v1 = acc1[r];
+    if (store.load_c) {
+      v0 = _mm512_add_ps(v0, load(row, m0));
+      v1 = _mm512_add_ps(v1, load(row + kLanes, m1));
+    }
+    if (store.row_bias) {
+      const __m512 rb = _mm512_set1_ps(store.row_bias[r]);
+      v0 = _mm512_add_ps(v0, rb);
+      v1 = _mm512_add_ps(v1, rb);
+    }
+    if (store.col_bias) {
+      v0 = _mm512_add_ps(v0, cb0);
+      v1 = _mm512_add_ps(v1, cb1);
+    }
+    if (store.relu) {
+      v0 = _mm512_max_ps(v0, zero);
+      v1 = _mm512_max_ps(v1, zero);
+    }
+    if (store.keep) {
+      const float* keep = store.keep + r * ldc;
+      v0 = _mm512_maskz_mov_ps(_mm512_cmp_ps_mask(load(keep, m0), zero, _CMP_GT_OQ), v0);
+      v1 = _mm512_maskz_mov_ps(_mm512_cmp_ps_mask(load(keep + kLanes, m1), zero, _CMP_GT_OQ), v1);
+    }
+    if (kFull) {
+      _mm512_storeu_ps(row, v0);
+      _mm512_storeu_ps(row + kLanes, v1);
+    } else {
+      _mm512_mask_storeu_ps(row, m0, v0);
+      _mm512_mask_storeu_ps(row + kLanes, m1, v1);
+    }
+  }
+}
+
+// One row of c (a layer with one output, as c^T): c[0, n) = [c +] a[0, kc) (a panel's
+// first row, stride kMr) * b [+ biases], 128 columns at a time, so eight independent sums
+// hide the FMA latency that a 1 x 32 tile would wait on. Same sums as kernel<MR>.
+void kernel_one_row(Index kc, const float* panel, const PreparedB& b, Index k0, float* c, const Store& store) {
+  constexpr int kVectors = 8;
+  const float* b_rows = b.data + k0 * b.ld;
+  const __m512 zero = _mm512_setzero_ps();
+  for (Index j = 0; j < b.n; j += kVectors * kLanes) {
+    __mmask16 mask[kVectors];
+    for (int v = 0; v < kVectors; ++v) mask[v] = lanes_mask(std::max<Index>(0, b.n - j - v * kLanes));
+    __m512 acc[kVectors];
+    for (int v = 0; v < kVectors; ++v) acc[v] = zero;
+    const float* bk = b_rows + j;
+    for (Index kk = 0; kk < kc; ++kk, bk += b.ld) {
+      const __m512 x = _mm512_set1_ps(panel[kk * kMr]);
+#pragma GCC unroll 8
+      for (int v = 0; v < kVectors; ++v)
+        acc[v] = _mm512_fmadd_ps(x, _mm512_maskz_loadu_ps(mask[v], bk + v * kLanes), acc[v]);
+    }
+    for (int v = 0; v < kVectors; ++v) {
+      float* out = c + j + v * kLanes;
+      __m512 y = acc[v];
+      if (store.load_c) y = _mm512_add_ps(y, _mm512_maskz_loadu_ps(mask[v], out));
+      if (store.row_bias) y = _mm512_add_ps(y, _mm512_set1_ps(store.row_bias[0]));
+      if (store.col_bias) y = _mm512_add_ps(y, _mm512_maskz_loadu_ps(mask[v], store.col_bias + j + v * kLanes));
+      if (store.relu) y = _mm512_max_ps(y, zero);
+      if (store.keep)
+        y = _mm512_maskz_mov_ps(
+            _mm512_cmp_ps_mask(_mm512_maskz_loadu_ps(mask[v], store.keep + j + v * kLanes), zero, _CMP_GT_OQ), y);
+      _mm512_mask_storeu_ps(out, mask[v], y);
+    }
+  }
+}
+
+// One block of up to 12 rows by one 32-column panel (at column j) for one k block; the
+// smallest kernel that covers the rows: 12, 8 or 4 (same sums, fewer wasted lanes)
+void tile(Index kc, const float* panel, const PreparedB& b, Index k0, Index j, float* c, Index ldc, Index rows,
+          Store store) {
+  const float* bj = b.data + k0 * b.ld + j;
+  if (store.col_bias) store.col_bias += j;
+  if (store.keep) store.keep += j;
+  if (j + kNr <= b.n) {
+    if (rows > 8) kernel<12, true>(kc, panel, bj, b.ld, 0xffff, 0xffff, c + j, ldc, rows, store);
+    else if (rows > 4) kernel<8, true>(kc, panel, bj, b.ld, 0xffff, 0xffff, c + j, ldc, rows, store);
+    else kernel<4, true>(kc, panel, bj, b.ld, 0xffff, 0xffff, c + j, ldc, rows, store);
+    return;
+  }
+  const Index left = b.n - j;
+  const __mmask16 m0 = lanes_mask(left), m1 = lanes_mask(std::max<Index>(0, left - kLanes));
+  if (rows > 8) kernel<12, false>(kc, panel, bj, b.ld, m0, m1, c + j, ldc, rows, store);
+  else if (rows > 4) kernel<8, false>(kc, panel, bj, b.ld, m0, m1, c + j, ldc, rows, store);
+  else kernel<4, false>(kc, panel, bj, b.ld, m0, m1, c + j, ldc, rows, store);
+}
+
+// Rows [i_begin, i_end) of c, every column, every k block, in 12-row blocks. For each k
+// block and 32-column panel of B, every block of rows goes through before the next panel,
+// so the panel (32 x 256 floats) stays in L1 while A's packed panels stream past it. A
+// comes from prepared panels (panels != nullptr: block-major, k-major inside, 12 rows per
+// k) or is packed here, one k block at a time.
+struct RowRanges {
+  Index m, k;
+  const float* panels;
+  const float* a;
+  Index lda;
+  bool ta;
+  const PreparedB* b;
+  float* c;
+  Index ldc;
+  Epilogue epilogue;
+  Index blocks_per_part;
+
+  void operator()(int part, int /*worker*/) const {
+    static thread_local std::vector<float> own;
+    const Index i_begin = static_cast<Index>(part) * blocks_per_part * kMr;
+    const Index i_end = std::min(m, i_begin + blocks_per_part * kMr);
+    for (Index k0 = 0; k0 < k; k0 += kKc) {
+      const Index kc = std::min(kKc, k - k0);
+      if (!panels) {
+        grow(own, static_cast<std::size_t>(round_up(i_end - i_begin, kMr) * kc));
+        for (Index i0 = i_begin; i0 < i_end; i0 += kMr)
+          pack_a(a, lda, ta, i0, std::min(kMr, m - i0), k0, kc, own.data() + (i0 - i_begin) * kc);
+      }
+      auto panel_of = [&](Index i0) {
+        return panels ? panels + i0 * k + k0 * kMr : own.data() + (i0 - i_begin) * kc;
+      };
+      // biases once, on the first k block; ReLU once, on the last
+      const bool first = k0 == 0, last = k0 + kc == k;
+      auto store_of = [&](Index i0) {
+        return Store{!first || epilogue.accumulate, first && epilogue.row_bias ? epilogue.row_bias + i0 : nullptr,
+                     first ? epilogue.col_bias : nullptr, epilogue.relu && last,
+                     last && epilogue.keep_positive ? epilogue.keep_positive + i0 * ldc : nullptr};
+      };
+      if (m == 1) {
+        kernel_one_row(kc, panel_of(0), *b, k0, c, store_of(0));
+        continue;
+      }
+      for (Index j = 0; j < b->n; j += kNr)
+        for (Index i0 = i_begin; i0 < i_end; i0 += kMr)
+          tile(kc, panel_of(i0), *b, k0, j, c + i0 * ldc, ldc, std::min(kMr, m - i0), store_of(i0));
+    }
+  }
+};
+
+float* align64(float* p) {
+  const auto address = reinterpret_cast<std::uintptr_t>(p);
+  return reinterpret_cast<float*>((address + 63) & ~std::uintptr_t(63));
+}
+
+void run_blocks(RowRanges& job, int threads) {
+  if (job.m == 0 || job.b->n == 0) return;
+  if (job.k == 0) {
+    // no products: the epilogue alone
+    for (Index i = 0; i < job.m; ++i)
+      for (Index j = 0; j < job.b->n; ++j) {
+        float& v = job.c[i * job.ldc + j];
+        float x = job.epilogue.accumulate ? v : 0.0f;
+        if (job.epilogue.row_bias) x += job.epilogue.row_bias[i];
+        if (job.epilogue.col_bias) x += job.epilogue.col_bias[j];
+        if (job.epilogue.relu) x = std::max(x, 0.0f);
+        if (job.epilogue.keep_positive && !(job.epilogue.keep_positive[i * job.ldc + j] > 0.0f)) x = 0.0f;
+        v = x;
+      }
+    return;
+  }
+  // a few parts per thread, so a thread that was descheduled holds the others up less
+  const Index blocks = (job.m + kMr - 1) / kMr;
+  const Index parts = threads <= 1 ? 1 : std::min<Index>(blocks, 4 * threads);
+  job.blocks_per_part = (blocks + parts - 1) / parts;
+  parallel_for(threads, static_cast<int>((blocks + job.blocks_per_part - 1) / job.blocks_per_part), job);
+}
+
+}  // namespace
+
+std::size_t prepared_a_floats(Index m, Index k) {
+  return static_cast<std::size_t>(round_up(m, kMr) * k + kLanes);
+}
+
+std::size_t prepared_b_floats(Index k, Index n, bool tb) {
+  if (!tb || k == 0 || n == 0) return 0;
+  return static_cast<std::size_t>(k * round_up(n, kLanes) + kLanes);
+}
+
+std::size_t gemm_workspace(Index m, Index n, Index k, bool tb) {
+  (void)m;
+  return prepared_b_floats(k, n, tb);
+}
+
+PreparedA prepare_a(Index m, Index k, const float* a, Index lda, bool ta, std::vector<float>& storage) {
+  grow(storage, prepared_a_floats(m, k));
+  float* out = align64(storage.data());
+  for (Index i0 = 0; i0 < m; i0 += kMr) pack_a(a, lda, ta, i0, std::min(kMr, m - i0), 0, k, out + i0 * k);
+  return {out, 0, false, true, m, k};
+}
+
+PreparedB prepare_b(Index k, Index n, const float* b, Index ldb, bool tb, std::vector<float>& storage) {
+  if (!tb) return {b, ldb, false, k, n};
+  // transpose b (n x k) into a k x n copy with 64-byte aligned rows, 16 x 16 tiles at a time
+  const Index ld = round_up(n, kLanes);
+  grow(storage, prepared_b_floats(k, n, tb));
+  float* out = align64(storage.data());
+  for (Index j0 = 0; j0 < n; j0 += kLanes)
+    for (Index k0 = 0; k0 < k; k0 += kLanes) {
+      const Index jn = std::min(kLanes, n - j0), kn = std::min(kLanes, k - k0);
+      const __mmask16 k_mask = lanes_mask(kn), j_mask = lanes_mask(jn);
+      __m512 r[16];
+      for (Index j = 0; j < 16; ++j)
+        r[j] = j < jn ? _mm512_maskz_loadu_ps(k_mask, b + (j0 + j) * ldb + k0) : _mm512_setzero_ps();
+      transpose16(r);
+      for (Index kk = 0; kk < kn; ++kk) _mm512_mask_storeu_ps(out + (k0 + kk) * ld + j0, j_mask, r[kk]);
+    }
+  return {out, ld, false, k, n};
+}
+
+void gemm(const PreparedA& a, const PreparedB& b, float* c, Index ldc, const Epilogue& epilogue, int threads) {
+  RowRanges job{a.m, b.k, a.data, nullptr, 0, false, &b, c, ldc, epilogue, 0};
+  run_blocks(job, threads);
+}
+
+void gemm(Index m, const float* a, Index lda, bool ta, const PreparedB& b, float* c, Index ldc,
+          const Epilogue& epilogue, int threads) {
+  RowRanges job{m, b.k, nullptr, a, lda, ta, &b, c, ldc, epilogue, 0};
+  run_blocks(job, threads);
+}
+
+}  // namespace xplore::nn::detail
+
+#endif  // __AVX512F__

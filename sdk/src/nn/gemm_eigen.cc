@@ -1,0 +1,143 @@
+// The GEMM of gemm.h where the CPU has no AVX-512: Eigen 3.4's own kernel, with packing
+// blocks in thread-local buffers so a warm product allocates nothing, and one blocking for
+// all row slabs of a product, so splitting its rows among threads changes no sum.
+#include "gemm.h"
+
+#if !defined(__AVX512F__)
+
+// GCC 12 warns about _mm512_undefined_ps inside its own AVX-512 headers (a false positive),
+// and Eigen 3.4 has unused variables when it is not included as a system header
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wunused-variable"
+#include <Eigen/Core>
+#pragma GCC diagnostic pop
+
+#include <algorithm>
+#include <cstdint>
+
+#include "parallel.h"
+
+namespace xplore::nn::detail {
+namespace {
+
+constexpr std::size_t kPad = EIGEN_DEFAULT_ALIGN_BYTES / sizeof(float);
+constexpr Index kRowsPerPart = 64;
+
+// Eigen's own products heap-allocate their packing blocks on every call once the blocks
+// pass EIGEN_STACK_ALLOCATION_LIMIT. This blocking hands Eigen's GEMM kernel blocks that
+// live in a buffer we own. It drives Eigen 3.4's internal GEMM entry point (the one its
+// products call); the build requires 3.4.
+class OwnedBlocking : public Eigen::internal::level3_blocking<float, float> {
+ public:
+  OwnedBlocking(Index mc, Index nc, Index kc, float* block_a, float* block_b) {
+    this->m_mc = mc;
+    this->m_nc = nc;
+    this->m_kc = kc;
+    this->m_blockA = block_a;
+    this->m_blockB = block_b;
+  }
+};
+
+float* align_up(float* p) {
+  constexpr std::uintptr_t kAlign = EIGEN_DEFAULT_ALIGN_BYTES;
+  const auto address = reinterpret_cast<std::uintptr_t>(p);
+  return reinterpret_cast<float*>((address + kAlign - 1) & ~(kAlign - 1));
+}
+
+template <int LhsOrder, int RhsOrder>
+void run_gemm(Index rows, Index cols, Index depth, const float* lhs, Index lhs_stride, const float* rhs,
+              Index rhs_stride, float* res, Index res_stride, OwnedBlocking& blocking) {
+  using Product = Eigen::internal::general_matrix_matrix_product<Index, float, LhsOrder, false, float, RhsOrder,
+                                                                 false, Eigen::ColMajor, 1>;
+  Product::run(rows, cols, depth, lhs, lhs_stride, rhs, rhs_stride, res, 1, res_stride, 1.0f, blocking, nullptr);
+}
+
+// Eigen's blocking for the whole product (rows of c are its nc)
+void blocking_sizes(Index m, Index n, Index k, Index& kc, Index& mc, Index& nc) {
+  kc = k;
+  mc = n;
+  nc = m;
+  Eigen::internal::computeProductBlockingSizes<float, float, 1>(kc, mc, nc, Index(1));
+}
+
+struct Slabs {
+  Index m;
+  const float* a;
+  Index lda;
+  bool ta;
+  const PreparedB* b;
+  float* c;
+  Index ldc;
+  Epilogue epilogue;
+  Index kc, mc, nc;
+
+  void operator()(int part, int /*worker*/) const {
+    const Index i0 = static_cast<Index>(part) * kRowsPerPart;
+    const Index rows = std::min(kRowsPerPart, m - i0);
+    float* c_rows = c + i0 * ldc;
+    if (!epilogue.accumulate)
+      for (Index i = 0; i < rows; ++i) std::fill_n(c_rows + i * ldc, b->n, 0.0f);
+    if (b->k > 0) product(i0, rows, c_rows);
+    if (!epilogue.row_bias && !epilogue.col_bias && !epilogue.relu && !epilogue.keep_positive) return;
+    for (Index i = 0; i < rows; ++i)
+      for (Index j = 0; j < b->n; ++j) {
+        float x = c_rows[i * ldc + j];
+        if (epilogue.row_bias) x += epilogue.row_bias[i0 + i];
+        if (epilogue.col_bias) x += epilogue.col_bias[j];
+        if (epilogue.relu) x = std::max(x, 0.0f);
+        if (epilogue.keep_positive && !(epilogue.keep_positive[(i0 + i) * ldc + j] > 0.0f)) x = 0.0f;
+        c_rows[i * ldc + j] = x;
+      }
+  }
+
+  void product(Index i0, Index rows, float* c_rows) const {
+    static thread_local std::vector<float> blocks;
+    const std::size_t size_a = static_cast<std::size_t>(kc * mc), size_b = static_cast<std::size_t>(kc * nc);
+    grow(blocks, size_a + size_b + 2 * kPad);
+    float* block_a = align_up(blocks.data());
+    OwnedBlocking blocking(mc, nc, kc, block_a, align_up(block_a + size_a));
+    // a row-major c is a column-major c^T = op(b)^T op(a)^T, what Eigen's kernel computes
+    const float* a_rows = ta ? a + i0 : a + i0 * lda;
+    const Index n = b->n, k = b->k;
+    if (b->transposed && ta)
+      run_gemm<Eigen::RowMajor, Eigen::RowMajor>(n, rows, k, b->data, b->ld, a_rows, lda, c_rows, ldc, blocking);
+    else if (b->transposed)
+      run_gemm<Eigen::RowMajor, Eigen::ColMajor>(n, rows, k, b->data, b->ld, a_rows, lda, c_rows, ldc, blocking);
+    else if (ta)
+      run_gemm<Eigen::ColMajor, Eigen::RowMajor>(n, rows, k, b->data, b->ld, a_rows, lda, c_rows, ldc, blocking);
+    else
+      run_gemm<Eigen::ColMajor, Eigen::ColMajor>(n, rows, k, b->data, b->ld, a_rows, lda, c_rows, ldc, blocking);
+  }
+};
+
+}  // namespace
+
+std::size_t prepared_a_floats(Index, Index) { return 0; }
+std::size_t prepared_b_floats(Index, Index, bool) { return 0; }
+std::size_t gemm_workspace(Index, Index, Index, bool) { return 0; }
+
+PreparedA prepare_a(Index m, Index k, const float* a, Index lda, bool ta, std::vector<float>&) {
+  return {a, lda, ta, false, m, k};
+}
+
+PreparedB prepare_b(Index k, Index n, const float* b, Index ldb, bool tb, std::vector<float>&) {
+  return {b, ldb, tb, k, n};
+}
+
+void gemm(Index m, const float* a, Index lda, bool ta, const PreparedB& b, float* c, Index ldc,
+          const Epilogue& epilogue, int threads) {
+  if (m == 0 || b.n == 0) return;
+  Slabs job{m, a, lda, ta, &b, c, ldc, epilogue, 0, 0, 0};
+  if (b.k > 0) blocking_sizes(std::min(m, kRowsPerPart), b.n, b.k, job.kc, job.mc, job.nc);
+  parallel_for(threads, static_cast<int>((m + kRowsPerPart - 1) / kRowsPerPart), job);
+}
+
+void gemm(const PreparedA& a, const PreparedB& b, float* c, Index ldc, const Epilogue& epilogue, int threads) {
+  gemm(a.m, a.data, a.ld, a.transposed, b, c, ldc, epilogue, threads);
+}
+
+}  // namespace xplore::nn::detail
+
+#endif  // !__AVX512F__

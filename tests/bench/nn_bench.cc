@@ -1,0 +1,255 @@
+// The hot path of QXplore with TD3-CEM at the paper's sizes (HalfCheetah: 17 observations,
+// 6 actions, critics 23-256-256-1, batch 128, CEM 64 samples / 6 elites / 2 iterations),
+// from one network step up to one whole training iteration through the kernel and plugins.
+//
+//   build/bin/nn_bench [--benchmark_filter=CemTargets] [--benchmark_repetitions=3]
+//   tests/bench/compare_pytorch.sh      (the same workloads in PyTorch, side by side)
+//
+// Every benchmark takes a thread count (threads:1, threads:2) and reports FLOP per
+// iteration (matrix-product work only, 2 per multiply-add: forward, the weight gradients,
+// and the input gradients of every layer but the first; bias, activations, Adam, CEM's
+// sampling and sorting are not counted, though their time is), GFLOP/s, and peak: the
+// fraction of the FMA peak of that many cores, which the program measures first on one
+// core (fma_peak.h; the context line). Rates are per CPU second of the process over the
+// thread count (see report()), so a loaded machine's figures stay comparable.
+#include <benchmark/benchmark.h>
+
+#include <time.h>
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "experiment.h"
+#include "fma_peak.h"
+#include "loader.h"
+#include "manifest.h"
+#include "xplore/nn/cem.h"
+#include "xplore/nn/mlp.h"
+#include "xplore/nn/optim.h"
+#include "xplore/rng.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using xplore::Rng;
+using xplore::nn::Activation;
+using xplore::nn::Mlp;
+
+constexpr int kObs = 17, kAct = 6, kHidden = 256;
+constexpr int kSamples = 64, kElites = 6, kIterations = 2;
+constexpr int kTargetBatch = 128;
+
+// ---- FLOP counts ------------------------------------------------------------------------
+
+// one layer's products for `rows` rows
+double layer_flops(double rows, double in, double out) { return 2.0 * rows * in * out; }
+
+// a critic 23-256-256-1: forward; forward + backward (no input gradient of layer 0)
+double critic_forward_flops(double rows) {
+  return layer_flops(rows, kObs + kAct, kHidden) + layer_flops(rows, kHidden, kHidden) + layer_flops(rows, kHidden, 1);
+}
+double critic_train_flops(double rows) {
+  return 2 * critic_forward_flops(rows) + layer_flops(rows, kHidden, kHidden) + layer_flops(rows, kHidden, 1);
+}
+
+// CEM for `groups` states: the state part of the first layer once per state and
+// iteration, the action part and the rest once per candidate
+double cem_flops(double groups) {
+  const double rows = groups * kSamples;
+  return kIterations * (layer_flops(groups, kObs, kHidden) + layer_flops(rows, kAct, kHidden) +
+                        layer_flops(rows, kHidden, kHidden) + layer_flops(rows, kHidden, 1));
+}
+
+// a TD3-CEM critic update: CEM next actions on the target Q1, both target critics at the
+// next actions, and a training step of both critics
+double td3_update_flops(double rows) { return cem_flops(rows) + 2 * critic_forward_flops(rows) + 2 * critic_train_flops(rows); }
+
+// r_x on Qx's batch: Q's TD error (CEM target, both target critics, Q1 at the batch)
+double td_error_flops(double rows) { return cem_flops(rows) + 3 * critic_forward_flops(rows); }
+
+// ---- helpers ----------------------------------------------------------------------------
+
+int threads_of(const benchmark::State& state) { return static_cast<int>(state.range(0)); }
+
+std::vector<float> random_values(std::size_t n, std::uint64_t seed, float low = -1, float high = 1) {
+  Rng rng(seed);
+  std::vector<float> v(n);
+  for (float& x : v) x = rng.uniform(low, high);
+  return v;
+}
+
+Mlp make_critic(std::uint64_t seed, int threads) {
+  Mlp net({kObs + kAct, kHidden, kHidden, 1}, Activation::relu);
+  Rng rng(seed);
+  net.init(rng);
+  net.set_threads(threads);
+  return net;
+}
+
+// CPU time of the whole process (every thread) from construction: start one right before
+// a benchmark's loop.
+class ProcessCpuTimer {
+ public:
+  ProcessCpuTimer() : start_(now()) {}
+  double seconds() const { return now() - start_; }
+
+ private:
+  static double now() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+  }
+  double start_;
+};
+
+// FLOP per iteration, GFLOP/s and the fraction of the peak of `threads` cores, both per
+// `threads` CPU seconds of the process: on a shared machine time spent descheduled does not
+// count, and a worker that spins waiting for work counts as busy (plain values, so the
+// table shows no "/s" suffix)
+void report(benchmark::State& state, double flops_per_iteration, const ProcessCpuTimer& loop) {
+  const double busy = loop.seconds() / threads_of(state);
+  const double rate = flops_per_iteration * static_cast<double>(state.iterations()) / busy;
+  state.counters["FLOP"] = flops_per_iteration;
+  state.counters["GFLOP/s"] = rate * 1e-9;
+  state.counters["peak"] = rate / (xplore::bench::fma_peak().flops_per_s * threads_of(state));
+}
+
+// ---- network workloads ------------------------------------------------------------------
+
+// one training step of a 23-256-256-1 MLP on 256 rows: forward, MSE gradient, backward, Adam
+void BM_MlpTrainStep(benchmark::State& state) {
+  constexpr int rows = 256;
+  Mlp net = make_critic(1, threads_of(state));
+  xplore::nn::Adam adam(net.num_params(), {});
+  const auto x = random_values(static_cast<std::size_t>(rows) * (kObs + kAct), 2);
+  const auto target = random_values(rows, 3);
+  std::vector<float> dy(rows);
+  const ProcessCpuTimer loop;
+  for (auto _ : state) {
+    net.zero_grad();
+    const auto y = net.forward(x.data(), rows);
+    for (int r = 0; r < rows; ++r) dy[r] = 2.0f / rows * (y[r] - target[r]);
+    net.backward(dy.data());
+    adam.step(net.params(), net.grads());
+  }
+  report(state, critic_train_flops(rows), loop);
+}
+
+// CEM over Q for `groups` states at once (one state: acting; 128: the TD target)
+void run_cem(benchmark::State& state, int groups) {
+  Mlp net = make_critic(1, threads_of(state));
+  const auto obs = random_values(static_cast<std::size_t>(groups) * kObs, 2);
+  xplore::nn::Cem cem(kAct, {.samples = kSamples, .elites = kElites, .iterations = kIterations});
+  const xplore::nn::CemScoreFn score = [&](const float* candidates, int rows, float* scores) {
+    const auto q = net.forward_grouped(obs.data(), rows / kSamples, kObs, candidates, kSamples);
+    std::copy(q.begin(), q.begin() + rows, scores);
+  };
+  std::vector<float> best(static_cast<std::size_t>(groups) * kAct);
+  Rng rng(4);
+  const ProcessCpuTimer loop;
+  for (auto _ : state) {
+    cem.maximize(groups, rng, score, best.data());
+    benchmark::DoNotOptimize(best.data());
+  }
+  report(state, cem_flops(groups), loop);
+}
+
+void BM_CemAct(benchmark::State& state) { run_cem(state, 1); }
+void BM_CemTargets(benchmark::State& state) { run_cem(state, kTargetBatch); }
+
+// ---- through the kernel and the plugins -------------------------------------------------
+
+// The QXplore HalfCheetah experiment of experiments/bench, built by the kernel from its
+// manifest with the plugins of this build, and replay streams filled by random actions.
+struct Rig {
+  std::unique_ptr<xplore::kernel::Experiment> x;
+  std::vector<xplore::ReplayBuffer*> streams;
+  xplore::Batch batch;
+
+  explicit Rig(int threads) {
+    xplore::kernel::PluginLoader loader;
+    loader.load_folders({XPLORE_PLUGIN_DIR});
+    auto manifest = xplore::kernel::load_manifest(fs::path(XPLORE_SOURCE_DIR) / "experiments/bench/qxplore_half_cheetah.toml",
+                                                  {"run.threads=" + std::to_string(threads)});
+    x = xplore::kernel::build_experiment(std::move(manifest), loader);
+    const auto& spec = x->spec;
+    Rng rng(7);
+    std::vector<float> obs(spec.observation.dim()), next(spec.observation.dim()), action(spec.action.dim());
+    for (std::size_t i = 0; i < x->streams.size(); ++i) {
+      auto& env = *x->actor_envs[i];
+      env.reset(i + 1, obs);
+      for (int t = 0; t < 2000; ++t) {
+        spec.action.sample(rng, action);
+        const auto r = env.step(action, next);
+        x->streams[i]->add(obs, action, r.reward, next, r.terminated);
+        if (r.terminated || (t + 1) % 1000 == 0) env.reset(std::nullopt, obs);
+        else obs.swap(next);
+      }
+      streams.push_back(x->streams[i].get());
+    }
+    batch.resize(static_cast<std::size_t>(x->trainer.batch_size), spec.observation.dim(), spec.action.dim());
+  }
+};
+
+// the learner's update on a batch of 128 from Q's stream: a TD3-CEM critic update
+void BM_Td3CemCriticUpdate(benchmark::State& state) {
+  Rig rig(threads_of(state));
+  Rng rng(8);
+  rig.streams[0]->sample(rng, 0, rig.batch.size(), rig.batch);
+  const ProcessCpuTimer loop;
+  for (auto _ : state) rig.x->learner->update(rig.batch);
+  report(state, td3_update_flops(static_cast<double>(rig.batch.size())), loop);
+}
+
+// one QXplore training iteration as the trainer runs it: mixed batches, r_x on Qx's batch
+// from Q's networks, Q's update, Qx's update
+void BM_QXploreIteration(benchmark::State& state) {
+  Rig rig(threads_of(state));
+  const ProcessCpuTimer loop;
+  for (auto _ : state) {
+    rig.x->explorer->make_batch(rig.streams, rig.batch);
+    rig.x->learner->update(rig.batch);
+    rig.x->explorer->update(rig.streams);
+  }
+  const double rows = static_cast<double>(rig.batch.size());
+  report(state, td_error_flops(rows) + 2 * td3_update_flops(rows), loop);
+}
+
+// one env step through the plugin boundary (random actions, resets counted in)
+void BM_EnvStep(benchmark::State& state) {
+  Rig rig(1);
+  auto& env = *rig.x->actor_envs[0];
+  const auto& spec = rig.x->spec;
+  std::vector<float> obs(spec.observation.dim()), action(spec.action.dim());
+  Rng rng(9);
+  env.reset(1, obs);
+  int t = 0;
+  for (auto _ : state) {
+    spec.action.sample(rng, action);
+    const auto r = env.step(action, obs);
+    if (r.terminated || ++t % 1000 == 0) env.reset(std::nullopt, obs);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+void thread_args(benchmark::internal::Benchmark* b) { b->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond); }
+
+BENCHMARK(BM_MlpTrainStep)->Apply(thread_args);
+BENCHMARK(BM_CemAct)->Apply(thread_args)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CemTargets)->Apply(thread_args);
+BENCHMARK(BM_Td3CemCriticUpdate)->Apply(thread_args);
+BENCHMARK(BM_QXploreIteration)->Apply(thread_args);
+BENCHMARK(BM_EnvStep)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  xplore::bench::add_fma_peak_context();
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

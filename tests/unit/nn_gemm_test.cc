@@ -1,0 +1,193 @@
+// The SDK's matrix-product path (sdk/src/nn/gemm.h) against a double-precision reference
+// over every transpose, edge shapes and k blocks, its epilogues, and its thread pool: every
+// part runs once, errors come back, and results are bit-identical at any thread count.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "../sdk/src/nn/gemm.h"
+#include "../sdk/src/nn/parallel.h"
+#include "xplore/rng.h"
+
+namespace {
+
+using xplore::nn::detail::Epilogue;
+using xplore::nn::detail::Index;
+namespace d = xplore::nn::detail;
+
+std::vector<float> random_values(std::size_t n, std::uint64_t seed) {
+  xplore::Rng rng(seed);
+  std::vector<float> v(n);
+  for (float& x : v) x = rng.uniform(-1.0f, 1.0f);
+  return v;
+}
+
+// A row-major problem with padded leading dimensions, so strides are exercised too.
+struct Problem {
+  Index m, n, k;
+  bool ta, tb;
+  Index lda, ldb, ldc;
+  std::vector<float> a, b, c;
+
+  Problem(Index m_, Index n_, Index k_, bool ta_, bool tb_, std::uint64_t seed)
+      : m(m_), n(n_), k(k_), ta(ta_), tb(tb_) {
+    lda = (ta ? m : k) + 3;
+    ldb = (tb ? k : n) + 2;
+    ldc = n + 5;
+    a = random_values(static_cast<std::size_t>((ta ? k : m) * lda), seed);
+    b = random_values(static_cast<std::size_t>((tb ? n : k) * ldb), seed + 1);
+    c = random_values(static_cast<std::size_t>(m * ldc), seed + 2);
+  }
+  float op_a(Index i, Index kk) const { return ta ? a[kk * lda + i] : a[i * lda + kk]; }
+  float op_b(Index kk, Index j) const { return tb ? b[j * ldb + kk] : b[kk * ldb + j]; }
+
+  // c per the epilogue, in double
+  std::vector<double> reference(const Epilogue& e) const {
+    std::vector<double> out(c.begin(), c.end());
+    for (Index i = 0; i < m; ++i)
+      for (Index j = 0; j < n; ++j) {
+        double s = e.accumulate ? c[i * ldc + j] : 0.0;
+        for (Index kk = 0; kk < k; ++kk) s += static_cast<double>(op_a(i, kk)) * op_b(kk, j);
+        if (e.row_bias) s += e.row_bias[i];
+        if (e.col_bias) s += e.col_bias[j];
+        if (e.relu) s = std::max(s, 0.0);
+        if (e.keep_positive && !(e.keep_positive[i * ldc + j] > 0.0f)) s = 0.0;
+        out[i * ldc + j] = s;
+      }
+    return out;
+  }
+};
+
+void expect_near(const std::vector<float>& got, const std::vector<double>& want, Index k, const char* what) {
+  ASSERT_EQ(got.size(), want.size());
+  const double tolerance = 1e-5 * (1.0 + std::sqrt(static_cast<double>(k)));
+  for (std::size_t i = 0; i < got.size(); ++i)
+    ASSERT_NEAR(got[i], want[i], tolerance * (1.0 + std::abs(want[i]))) << what << " at value " << i;
+}
+
+TEST(Gemm, MatchesReferenceForEveryTransposeAndEdgeShape) {
+  std::vector<float> workspace;
+  int products = 0;
+  for (Index m : {1, 4, 5, 12, 13, 64, 257})
+    for (Index n : {1, 3, 31, 33, 100})
+      for (Index k : {1, 6, 256, 300})
+        for (bool ta : {false, true})
+          for (bool tb : {false, true}) {
+            Problem p(m, n, k, ta, tb, static_cast<std::uint64_t>(m * 1000 + n * 10 + k));
+            const auto want = p.reference(Epilogue{});
+            d::gemm_add(m, n, k, p.a.data(), p.lda, ta, p.b.data(), p.ldb, tb, p.c.data(), p.ldc, workspace);
+            SCOPED_TRACE(::testing::Message() << m << "x" << n << "x" << k << " ta " << ta << " tb " << tb);
+            expect_near(p.c, want, k, "gemm_add");
+            ++products;
+          }
+  EXPECT_EQ(products, 7 * 5 * 4 * 4);
+}
+
+TEST(Gemm, OneRowProductsWithKeepMaskMatchTheReference) {
+  // m = 1 through the kernel (not a matrix-vector case: a is strided), the one-row kernel's
+  // masked stores over 200 columns
+  Problem p(1, 200, 70, true, false, 21);
+  const auto keep = random_values(p.c.size(), 8);
+  const auto col_bias = random_values(200, 9);
+  const Epilogue e{.accumulate = false, .col_bias = col_bias.data(), .relu = true, .keep_positive = keep.data()};
+  const auto want = p.reference(e);
+  std::vector<float> storage;
+  d::gemm(p.m, p.a.data(), p.lda, p.ta, d::prepare_b(p.k, p.n, p.b.data(), p.ldb, false, storage), p.c.data(), p.ldc,
+          e);
+  expect_near(p.c, want, p.k, "one row");
+}
+
+TEST(Gemm, EpiloguesSetBiasAndReluOnceAcrossKBlocks) {
+  // k = 300 spans two k blocks: biases must be added once and the ReLU and the mask
+  // applied to the total
+  for (bool accumulate : {false, true})
+    for (bool relu : {false, true})
+      for (bool ta : {false, true}) {
+        Problem p(29, 45, 300, ta, true, 77);
+        const auto row_bias = random_values(static_cast<std::size_t>(p.m), 5);
+        const auto col_bias = random_values(static_cast<std::size_t>(p.n), 6);
+        const auto keep = random_values(p.c.size(), 7);  // about half of it positive
+        const Epilogue e{.accumulate = accumulate, .row_bias = row_bias.data(), .col_bias = col_bias.data(),
+                         .relu = relu, .keep_positive = ta ? keep.data() : nullptr};
+        const auto want = p.reference(e);
+        std::vector<float> storage;
+        const auto b = d::prepare_b(p.k, p.n, p.b.data(), p.ldb, p.tb, storage);
+        d::gemm(p.m, p.a.data(), p.lda, p.ta, b, p.c.data(), p.ldc, e);
+        SCOPED_TRACE(::testing::Message() << "accumulate " << accumulate << " relu " << relu << " ta " << ta);
+        expect_near(p.c, want, p.k, "epilogue");
+        if (relu) {
+          bool clipped = false;
+          for (double w : want) clipped = clipped || w == 0.0;
+          EXPECT_TRUE(clipped) << "the ReLU case should clip something";
+        }
+      }
+}
+
+TEST(Gemm, NoProductsLeavesTheEpilogueAlone) {
+  Problem p(7, 9, 0, false, false, 3);
+  const auto col_bias = random_values(9, 4);
+  const Epilogue e{.accumulate = true, .col_bias = col_bias.data(), .relu = true};
+  const auto want = p.reference(e);
+  std::vector<float> storage;
+  d::gemm(p.m, p.a.data(), p.lda, false, d::prepare_b(0, p.n, p.b.data(), p.ldb, false, storage), p.c.data(), p.ldc, e);
+  expect_near(p.c, want, 1, "k = 0");
+}
+
+TEST(Gemm, PreparedPanelsGiveTheSameBitsAsPackingOnTheFly) {
+  Problem p(100, 70, 300, false, true, 9);
+  std::vector<float> a_storage, b_storage;
+  const auto b = d::prepare_b(p.k, p.n, p.b.data(), p.ldb, p.tb, b_storage);
+  std::vector<float> direct = p.c, prepared = p.c;
+  d::gemm(p.m, p.a.data(), p.lda, false, b, direct.data(), p.ldc, Epilogue{});
+  d::gemm(d::prepare_a(p.m, p.k, p.a.data(), p.lda, false, a_storage), b, prepared.data(), p.ldc, Epilogue{});
+  EXPECT_EQ(direct, prepared);
+}
+
+TEST(Gemm, ResultsAreBitIdenticalAtAnyThreadCount) {
+  for (Index m : {1, 37, 300}) {
+    Problem p(m, 130, 280, m % 2 == 1, true, 11);
+    std::vector<float> storage;
+    const auto b = d::prepare_b(p.k, p.n, p.b.data(), p.ldb, p.tb, storage);
+    std::vector<float> one = p.c;
+    d::gemm(p.m, p.a.data(), p.lda, p.ta, b, one.data(), p.ldc, Epilogue{.relu = true}, 1);
+    for (int threads : {2, 3, 8}) {
+      std::vector<float> many = p.c;
+      d::gemm(p.m, p.a.data(), p.lda, p.ta, b, many.data(), p.ldc, Epilogue{.relu = true}, threads);
+      EXPECT_EQ(one, many) << m << " rows at " << threads << " threads";
+    }
+  }
+}
+
+TEST(ParallelFor, RunsEveryPartOnceOnDistinctWorkers) {
+  for (int threads : {1, 2, 4})
+    for (int parts : {1, 3, 64}) {
+      std::vector<std::atomic<int>> runs(static_cast<std::size_t>(parts));
+      std::atomic<int> bad_worker{0};
+      auto job = [&](int part, int worker) {
+        runs[static_cast<std::size_t>(part)].fetch_add(1);
+        if (worker < 0 || worker >= threads) bad_worker.fetch_add(1);
+      };
+      d::parallel_for(threads, parts, job);
+      for (int p = 0; p < parts; ++p) EXPECT_EQ(runs[static_cast<std::size_t>(p)].load(), 1) << "part " << p;
+      EXPECT_EQ(bad_worker.load(), 0);
+    }
+}
+
+TEST(ParallelFor, AnErrorInAPartReachesTheCallerAndThePoolGoesOn) {
+  std::atomic<int> ran{0};
+  auto failing = [&](int part, int) {
+    ran.fetch_add(1);
+    if (part == 5) throw std::runtime_error("part 5 failed");
+  };
+  EXPECT_THROW(d::parallel_for(2, 16, failing), std::runtime_error);
+  EXPECT_EQ(ran.load(), 16) << "the other parts still run";
+  std::atomic<int> after{0};
+  auto counting = [&](int, int) { after.fetch_add(1); };
+  d::parallel_for(2, 10, counting);
+  EXPECT_EQ(after.load(), 10);
+}
+
+}  // namespace
