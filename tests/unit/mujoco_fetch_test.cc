@@ -487,6 +487,10 @@ TEST(Fetch, SavedStateResumesBitForBit) {
     // a fresh env, never reset, given the saved state, takes the same actions
     Fetch restored = make_env(task);
     restored.load_state(ArchiveReader::parse(bytes));
+    // what it holds now is the state as saved, to the bit
+    ArchiveWriter again;
+    ASSERT_TRUE(restored.save_state(again));
+    EXPECT_TRUE(again.serialize() == bytes) << "load_state then save_state changed the state";
     std::size_t next = 0;
     const auto got = run_recorded(restored, obs, k, m, [&](const View&, int, std::span<float> a) {
       std::copy(actions[next].begin(), actions[next].end(), a.begin());
@@ -496,6 +500,38 @@ TEST(Fetch, SavedStateResumesBitForBit) {
     const auto first = std::mismatch(got.begin(), got.end(), expected.begin());
     EXPECT_TRUE(first.first == got.end()) << "first difference at value " << (first.first - got.begin());
   }
+}
+
+// MuJoCo 2.2's mj_forward normalises free-joint quaternions in qpos in place, and a
+// normalised quaternion is not always a fixed point of that in floating point: whether the
+// saved one is depends on the trajectory, so this sets one that is not (taken from a real
+// PickAndPlace run) and checks that load_state keeps its bits, as the saved run's next
+// step starts from them.
+TEST(Fetch, LoadStateKeepsTheSavedQuaternionBits) {
+  Fetch original = make_env(FetchTask::push);
+  std::vector<float> obs(Fetch::kFlatDim);
+  original.reset(3, obs);
+  const float zero[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+  for (int k = 0; k < 3; ++k) original.step(zero, obs);
+  ArchiveWriter saved;
+  ASSERT_TRUE(original.save_state(saved));
+  std::vector<double> qpos = ArchiveReader::from(saved).get_double_vector("mj_qpos");
+  const mjModel* m = original.model();
+  double* quat = qpos.data() + m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, "object")] + 3;
+  const double q[4] = {0x1.ffffffd875c8fp-1, 0x1.70e9f707f8ff8p-16, -0x1.adef79243cc96p-22, 0x1.87b8f684ef082p-14};
+  std::copy(q, q + 4, quat);
+  double normalised[4] = {q[0], q[1], q[2], q[3]};
+  mju_normalize4(normalised);
+  ASSERT_FALSE(std::equal(q, q + 4, normalised)) << "the quaternion is a fixed point of mju_normalize4";
+  saved.put_doubles("mj_qpos", qpos);
+  const std::vector<std::uint8_t> bytes = saved.serialize();
+
+  Fetch restored = make_env(FetchTask::push);
+  restored.load_state(ArchiveReader::parse(bytes));
+  EXPECT_TRUE(std::equal(qpos.begin(), qpos.end(), restored.data()->qpos));
+  ArchiveWriter again;
+  ASSERT_TRUE(restored.save_state(again));
+  EXPECT_TRUE(again.serialize() == bytes) << "load_state then save_state changed the state";
 }
 
 TEST(Fetch, LoadStateRejectsAnotherEnvsStateAndChangesNothing) {

@@ -55,14 +55,18 @@ void Sim::load(const ArchiveReader& in) {
     values.emplace_back(static_cast<std::size_t>(p.size));
     in.get_doubles(std::string("mj_") + p.name, values.back());
   }
-  for (std::size_t i = 0; i < parts.size(); ++i) std::copy(values[i].begin(), values[i].end(), parts[i].data);
-  // bring positions, velocities and contacts up to date for readers of the data; MuJoCo
-  // 2.x's mj_forward also overwrites the warm start with its own solution, so the saved
-  // warm start goes back in (the next mj_step must start from it to give the same bits)
-  mjData* d = data_.get();
-  const std::vector<mjtNum> warm_start(d->qacc_warmstart, d->qacc_warmstart + model_->nv);
-  mj_forward(model_.get(), d);
-  std::copy(warm_start.begin(), warm_start.end(), d->qacc_warmstart);
+  auto write = [&] {
+    for (std::size_t i = 0; i < parts.size(); ++i) std::copy(values[i].begin(), values[i].end(), parts[i].data);
+  };
+  write();
+  // bring positions, velocities and contacts up to date for readers of the data. MuJoCo
+  // 2.2's mj_forward writes to the state as well: it overwrites the warm start with its own
+  // solution, and its mj_kinematics normalises every free and ball joint quaternion in qpos
+  // in place, which is not idempotent in floating point (the last bits move on each pass).
+  // The saved run's next mj_step starts from the saved bits, so the restored one must too:
+  // the whole saved state goes back in over what mj_forward left.
+  mj_forward(model_.get(), data_.get());
+  write();
 }
 
 int Sim::id(mjtObj type, const std::string& name) const {
