@@ -207,17 +207,31 @@ TEST(Conv2d, BackwardMatchesFiniteDifferences) {
   }
 }
 
+// A second backward adds its gradient to the first. With arbitrary floats the result need
+// not be twice the first: a pass may sum its terms onto the running gradient (the bias
+// sums do), which rounds differently from adding its own total, some ulps off with the
+// data (1 to 11 seen; the inputs differ between -O1 and -O3 builds, as the float Rng's
+// arithmetic contracts to FMA only at -O2). Here every input and dy is a multiple of 2^-8
+// in [-1, 1] and the activation is the identity (delta = dy): every product is a multiple
+// of 2^-16 and every partial sum (64 pixels, twice) below 2^7, so all of them are exact in
+// float, in any order of summation, and the result must be twice the first to the bit.
 TEST(Conv2d, BackwardAccumulatesAndZeroGradClears) {
-  Conv2d conv({6, 6, 2, 3, 3, 1}, Activation::tanh);
+  Conv2d conv({6, 6, 2, 3, 3, 1}, Activation::identity);
   Rng rng(3);
   conv.init(rng);
-  const std::vector<float> x = random_vector(4 * 72, rng), dy = random_vector(4 * 48, rng);
+  auto dyadic_vector = [&rng](std::size_t n) {
+    std::vector<float> v(n);
+    for (float& x : v) x = std::round(rng.uniform(-1.0f, 1.0f) * 256.0f) / 256.0f;
+    return v;
+  };
+  const std::vector<float> x = dyadic_vector(4 * 72), dy = dyadic_vector(4 * 48);
   conv.forward(x.data(), 4);
   conv.zero_grad();
   conv.backward(dy.data());
   const std::vector<float> once(conv.grads().begin(), conv.grads().end());
+  ASSERT_TRUE(std::any_of(once.begin(), once.end(), [](float g) { return g != 0.0f; }));
   conv.backward(dy.data());
-  for (std::size_t i = 0; i < once.size(); ++i) EXPECT_FLOAT_EQ(conv.grads()[i], 2.0f * once[i]);
+  for (std::size_t i = 0; i < once.size(); ++i) EXPECT_EQ(conv.grads()[i], 2.0f * once[i]) << "param " << i;
   conv.zero_grad();
   for (float g : conv.grads()) EXPECT_EQ(g, 0.0f);
 }
