@@ -16,21 +16,21 @@ if [[ $sanitize != 1 ]]; then
   exit "$status"
 fi
 
-# The sanitizer build: -O1 keeps Eigen fast enough to test and the build short. The MuJoCo
-# plugin is left out: its three unit tests would add a sixth to the build time, and
-# Fetch.SavedStateResumesBitForBit fails under these flags (no sanitizer report; it passes
-# in the Release build). Built: every other unit test, kernel_test (tensorboard, image
-# files), loader_test (the plugin loader over broken fixtures) and what they need, which
-# includes xplore and three plugins, so the bad-manifest corpus and the damaged-checkpoint
-# test run under the sanitizers too.
+# The sanitizer build: -O1 keeps Eigen fast enough to test and the build short. Built:
+# every unit test (the MuJoCo ones included: they add about 2 CPU-minutes to the build,
+# 125 s, as the plugin's sources compile into each of their three programs and into
+# bullet_cheetah_test's cross-engine checks, and about 20 s to the run), kernel_test
+# (tensorboard, image files), loader_test (the plugin loader over broken fixtures) and
+# what they need, which includes xplore and three plugins, so the bad-manifest corpus and
+# the damaged-checkpoint test run under the sanitizers too. Configured on every run (under
+# a second once configured), so a build-asan/ made with other options, such as the MuJoCo
+# plugin left out, takes these.
 start=$SECONDS
 asan=${XPLORE_ASAN_BUILD_DIR:-$root/build-asan}
 flags="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
-if [[ ! -f $asan/build.ninja ]]; then
-  cmake -S "$root" -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
-    -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" -DCMAKE_SHARED_LINKER_FLAGS="$flags" \
-    -DCMAKE_MODULE_LINKER_FLAGS="$flags" -DXPLORE_EXCLUDE_PLUGINS=mujoco >/dev/null
-fi
+cmake -S "$root" -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+  -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" -DCMAKE_SHARED_LINKER_FLAGS="$flags" \
+  -DCMAKE_MODULE_LINKER_FLAGS="$flags" -DXPLORE_EXCLUDE_PLUGINS= >/dev/null
 targets=()
 for source in "$root"/tests/unit/*_test.cc; do
   name=$(basename "$source" .cc)
@@ -40,10 +40,9 @@ done
 targets+=(kernel_test loader_test)
 cmake --build "$asan" -j "$jobs" --target "${targets[@]}"
 built=$((SECONDS - start))
-# left out of the run: an exact-float test whose sums round differently at -O1 (it passes in
-# the Release build; no sanitizer report), and the 40k-step SIGKILL resume test (minutes
-# under ASan; the damaged-checkpoint test resumes under the sanitizers instead)
-skip='^(Conv2d\.BackwardAccumulatesAndZeroGradClears|resume\.sigkill_then_resume_matches)$'
+# left out of the run: the 40k-step SIGKILL resume test (minutes under ASan; the
+# damaged-checkpoint test resumes under the sanitizers instead)
+skip='^resume\.sigkill_then_resume_matches$'
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=1 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir "$asan" -L '^(unit|kernel|loader|cli|resume)$' -E "$skip" --output-on-failure -j "$jobs" || status=$?
