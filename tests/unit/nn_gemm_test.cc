@@ -176,6 +176,20 @@ TEST(ParallelFor, RunsEveryPartOnceOnDistinctWorkers) {
     }
 }
 
+TEST(ParallelFor, AJobStartedInsideAPartRunsInline) {
+  std::atomic<int> inner{0}, bad_worker{0};
+  auto outer = [&](int, int) {
+    auto job = [&](int, int worker) {
+      inner.fetch_add(1);
+      if (worker != 0) bad_worker.fetch_add(1);
+    };
+    d::parallel_for(2, 4, job);
+  };
+  d::parallel_for(2, 6, outer);
+  EXPECT_EQ(inner.load(), 24);
+  EXPECT_EQ(bad_worker.load(), 0);
+}
+
 TEST(ParallelFor, AnErrorInAPartReachesTheCallerAndThePoolGoesOn) {
   std::atomic<int> ran{0};
   auto failing = [&](int part, int) {

@@ -181,6 +181,8 @@ DoraExplorer::DoraExplorer(Config config, const ExplorerContext& context)
   e_net_.bias(last)[0] = static_cast<float>(std::log(config_.e_init / (1.0 - config_.e_init)));
   e_target_ = nn::Mlp(layer_sizes(input_dim_, config_), nn::Activation::relu);
   e_target_.copy_from(e_net_);
+  e_net_.set_threads(std::max(1, context.threads));
+  e_target_.set_threads(std::max(1, context.threads));
   nn::AdamConfig adam;
   adam.lr = static_cast<float>(config_.lr);
   adam_ = nn::Adam(e_net_.num_params(), adam);

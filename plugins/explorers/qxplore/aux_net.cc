@@ -1,6 +1,7 @@
 // AuxNet: forward, one MSE Adam step, soft target updates and checkpoints.
 #include "aux_net.h"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -12,9 +13,11 @@ AuxNet::AuxNet(int input_dim, const AuxConfig& config, Rng init, bool with_targe
   sizes.push_back(1);
   net_ = nn::Mlp(sizes, nn::Activation::relu);
   net_.init(init);
+  net_.set_threads(std::max(1, config.threads));
   if (with_target_) {
     target_ = nn::Mlp(sizes, nn::Activation::relu);
     target_.copy_from(net_);
+    target_.set_threads(std::max(1, config.threads));
   }
   adam_ = nn::Adam(net_.num_params(), nn::AdamConfig{.lr = static_cast<float>(config.lr)});
 }

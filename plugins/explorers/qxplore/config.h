@@ -43,6 +43,7 @@ struct AuxConfig {
   double lr = 1e-3;
   double gamma = 0.99;  // V(s) only
   double tau = 0.005;   // V(s) only
+  int threads = 1;      // for the matrix products: the run's budget, from the context
 };
 
 struct Config {

@@ -49,6 +49,11 @@ std::size_t checked_obs_dim(const ExplorerContext& context) {
                                 context.spec.observation.describe());
   return context.spec.observation.dim();
 }
+
+bonus::RndConfig with_threads(bonus::RndConfig config, int threads) {
+  config.threads = threads;
+  return config;
+}
 }  // namespace
 
 RndExplorer::RndExplorer(Config config, const ExplorerContext& context)
@@ -56,7 +61,7 @@ RndExplorer::RndExplorer(Config config, const ExplorerContext& context)
       obs_dim_(checked_obs_dim(context)),
       act_dim_(context.spec.action.dim()),
       noise_(config.noise, context.spec.action, context.learner, context.rng.derive("act")),
-      rnd_(obs_dim_, config.rnd, context.rng.derive("rnd")),
+      rnd_(obs_dim_, with_threads(config.rnd, context.threads), context.rng.derive("rnd")),
       return_scale_(1, config.gamma_intrinsic),
       sample_rng_(context.rng.derive("sample")),
       train_rng_(context.rng.derive("train")) {

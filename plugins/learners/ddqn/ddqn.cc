@@ -183,6 +183,8 @@ Ddqn::Ddqn(const Config& config, const LearnerContext& ctx) : config_(config) {
   online_.init(ctx.rng.derive("init"));
   target_ = QNetwork(shape);
   target_.copy_from(online_);
+  online_.set_threads(std::max(1, ctx.threads));
+  target_.set_threads(std::max(1, ctx.threads));
   for (int i = 0; i < online_.num_groups(); ++i) optimizers_.emplace_back(online_.group_params(i).size(), config_);
 }
 

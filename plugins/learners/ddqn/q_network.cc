@@ -171,6 +171,11 @@ void QNetwork::zero_grad() {
   for (auto& b : blocks_) b.zero_grad();
 }
 
+void QNetwork::set_threads(int threads) {
+  if (has_conv()) conv_.set_threads(threads);
+  for (auto& b : blocks_) b.set_threads(threads);
+}
+
 void QNetwork::copy_from(const QNetwork& src) {
   if (src.blocks_.size() != blocks_.size())
     throw std::invalid_argument("QNetwork::copy_from: the networks have different heads");

@@ -88,6 +88,8 @@ class QNetwork {
 
   // this = src (same shape).
   void copy_from(const QNetwork& src);
+  // Threads for every block's (and the convolution's) matrix products.
+  void set_threads(int threads);
 
   // Writes every group under "name/<group>/".
   void save(ArchiveWriter& out, std::string_view name) const;

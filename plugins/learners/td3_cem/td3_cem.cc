@@ -130,6 +130,12 @@ Td3Cem::Td3Cem(const Config& config, const LearnerContext& ctx) : config_(config
     target_critics_[i].copy_from(critics_[i]);
     critic_opts_[i] = nn::Adam(critics_[i].num_params(), critic_adam);
   }
+  // every network's matrix products share the run's thread budget
+  const int threads = std::max(1, ctx.threads);
+  for (int i = 0; i < 2; ++i) {
+    critics_[i].set_threads(threads);
+    target_critics_[i].set_threads(threads);
+  }
   if (config_.policy == PolicyKind::actor) {
     const auto actor_sizes = layer_sizes(obs_dim_, config_.hidden, config_.layers, act_dim_);
     actor_ = nn::Mlp(actor_sizes, nn::Activation::relu, nn::Activation::tanh);
@@ -138,6 +144,8 @@ Td3Cem::Td3Cem(const Config& config, const LearnerContext& ctx) : config_(config
     target_actor_ = nn::Mlp(actor_sizes, nn::Activation::relu, nn::Activation::tanh);
     target_actor_.copy_from(actor_);
     actor_opt_ = nn::Adam(actor_.num_params(), nn::AdamConfig{.lr = config_.actor_lr});
+    actor_.set_threads(threads);
+    target_actor_.set_threads(threads);
   }
 
   cem_ = nn::Cem(act_dim_, nn::CemConfig{.samples = config_.cem_samples,

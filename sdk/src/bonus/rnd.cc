@@ -52,6 +52,8 @@ RndBonus::RndBonus(std::size_t obs_dim, const RndConfig& config, Rng rng)
   predictor_ = nn::Mlp(layer_sizes(obs_dim, config), nn::Activation::relu);
   init_network(target_, rng.derive("target"));
   init_network(predictor_, rng.derive("predictor"));
+  target_.set_threads(std::max(1, config.threads));
+  predictor_.set_threads(std::max(1, config.threads));
   nn::AdamConfig adam;
   adam.lr = config.lr;
   optimizer_ = nn::Adam(predictor_.num_params(), adam);

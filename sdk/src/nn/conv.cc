@@ -266,7 +266,7 @@ std::span<const float> Conv2d::forward(const float* x, int rows) {
   float* y = out_.data();
   const float* b = params_.data() + weight_size();
   fill_bias(b, pixels, f, y);
-  gemm_add(pixels, f, d, patches_.data(), d, false, params_.data(), d, true, y, f, gemm_ws_);
+  gemm_add(pixels, f, d, patches_.data(), d, false, params_.data(), d, true, y, f, gemm_ws_, threads_);
   const std::size_t n_out = static_cast<std::size_t>(pixels * f);
   apply_activation(activation_, {y, n_out});
   return {y, n_out};
@@ -287,7 +287,7 @@ void Conv2d::backward(const float* dy, float* dx) {
   // which suits Eigen's kernel better (measured about 15% faster on MinAtar's shapes), then
   // added into the filters-major gradient; db += column sums of delta
   std::fill(dweight_t_.begin(), dweight_t_.end(), 0.0f);
-  gemm_add(d, f, pixels, patches_.data(), d, true, delta_.data(), f, false, dweight_t_.data(), f, gemm_ws_);
+  gemm_add(d, f, pixels, patches_.data(), d, true, delta_.data(), f, false, dweight_t_.data(), f, gemm_ws_, threads_);
   float* dw = grads_.data();
   for (Index k = 0; k < f; ++k)
     for (Index j = 0; j < d; ++j) dw[k * d + j] += dweight_t_[static_cast<std::size_t>(j * f + k)];
@@ -296,11 +296,17 @@ void Conv2d::backward(const float* dy, float* dx) {
 
   // dpatches = delta W, then col2im: every patch value adds back into the pixel it came from
   std::fill_n(dpatches_.data(), static_cast<std::size_t>(pixels * d), 0.0f);
-  gemm_add(pixels, d, f, delta_.data(), f, false, params_.data(), d, false, dpatches_.data(), d, gemm_ws_);
+  gemm_add(pixels, d, f, delta_.data(), f, false, params_.data(), d, false, dpatches_.data(), d, gemm_ws_, threads_);
   col2im(s, dpatches_.data(), rows_, dx);
 }
 
 void Conv2d::zero_grad() { std::fill(grads_.begin(), grads_.end(), 0.0f); }
+
+void Conv2d::set_threads(int threads) {
+  if (threads < 1)
+    throw std::invalid_argument("Conv2d::set_threads: expected at least 1 thread, got " + std::to_string(threads));
+  threads_ = threads;
+}
 
 void Conv2d::copy_from(const Conv2d& src) {
   if (!(src.shape_ == shape_))

@@ -298,7 +298,7 @@ std::span<const float> Mlp::forward_grouped(const float* group_x, int groups, in
   const int chunks = static_cast<int>((rows + chunk - 1) / chunk);
   const int workers = std::min(threads_, chunks);
   if (chunk_scratch_.size() < static_cast<std::size_t>(workers)) chunk_scratch_.resize(static_cast<std::size_t>(workers));
-  const int gemm_threads = chunks < threads_ ? threads_ : 1;
+  const int gemm_threads = workers == 1 ? threads_ : 1;
   auto run_chunk = [&](int c, int worker) {
     const Index first = static_cast<Index>(c) * chunk;
     forward_chunk(chunk_scratch_[static_cast<std::size_t>(worker)], row_x, row_dim, rows_per_group, first,

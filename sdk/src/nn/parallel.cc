@@ -29,6 +29,15 @@ inline void cpu_relax() {
 // pauses a worker spins through before it sleeps: a few tens of microseconds
 constexpr int kSpins = 4000;
 
+// set while this thread runs a part: a job started from inside a part runs inline, as
+// the pool's threads are all taken by the outer job
+thread_local bool t_in_part = false;
+
+struct InPart {
+  InPart() { t_in_part = true; }
+  ~InPart() { t_in_part = false; }
+};
+
 class Pool {
  public:
   ~Pool() {
@@ -80,6 +89,7 @@ class Pool {
   void take_parts(int worker) {
     for (int part; (part = next_.fetch_add(1, std::memory_order_relaxed)) < parts_;) {
       try {
+        const InPart in_part;
         fn_(context_, part, worker);
       } catch (...) {
         std::lock_guard lock(error_mutex_);
@@ -130,7 +140,7 @@ class Pool {
 
 void parallel_for(int threads, int parts, PartFn run, void* context) {
   if (parts <= 0) return;
-  if (threads <= 1 || parts == 1) {
+  if (threads <= 1 || parts == 1 || t_in_part) {
     for (int p = 0; p < parts; ++p) run(context, p, 0);
     return;
   }

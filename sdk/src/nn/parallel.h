@@ -12,8 +12,9 @@ namespace xplore::nn::detail {
 using PartFn = void (*)(void* context, int part, int worker);
 
 // Runs every part on up to `threads` threads (the caller included) and returns when all
-// are done. threads <= 1 or parts <= 1 runs them on the caller, in order. Jobs from
-// several calling threads take turns. An exception from a part is rethrown here (the
+// are done. threads <= 1 or parts <= 1 runs them on the caller, in order, and so does a
+// job started from inside a part (worker 0 then). Jobs from several calling threads take
+// turns. An exception from a part is rethrown here (the
 // first one; the other parts still run).
 void parallel_for(int threads, int parts, PartFn run, void* context);
 

@@ -31,6 +31,7 @@ struct RndConfig {
   int output = 512;        // width of the embedding both networks output (RND's 512)
   float lr = 1e-4f;        // Adam learning rate of the predictor (RND's 1e-4)
   float obs_clip = 5.0f;   // normalised observations are clipped to [-obs_clip, obs_clip]
+  int threads = 1;         // threads for both networks' matrix products (the run's budget)
 };
 
 // A fixed random target network, a trained predictor, and the running mean and std that

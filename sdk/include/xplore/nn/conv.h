@@ -92,6 +92,11 @@ class Conv2d {
   // Sets grads() to zero.
   void zero_grad();
 
+  // Threads that share the layer's matrix products (1: the caller alone, the default);
+  // results do not depend on it.
+  void set_threads(int threads);
+  int threads() const { return threads_; }
+
   // this = src (same shape).
   void copy_from(const Conv2d& src);
   // this = (1 - tau) this + tau src (same shape).
@@ -110,6 +115,7 @@ class Conv2d {
   Activation activation_ = Activation::identity;
   std::vector<float> params_, grads_;
   int rows_ = -1;                // images of the last forward; -1 before any
+  int threads_ = 1;
   int reserved_rows_ = 0;        // every buffer below holds this many images' worth
   std::vector<float> patches_;   // (rows * out pixels) x patch_dim, the im2col of the input
   std::vector<float> out_;       // (rows * out pixels) x filters, the layer output
