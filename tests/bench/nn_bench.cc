@@ -29,6 +29,7 @@
 #include "xplore/nn/mlp.h"
 #include "xplore/nn/optim.h"
 #include "xplore/rng.h"
+#include "../../sdk/src/nn/gemm.h"
 
 namespace {
 
@@ -114,6 +115,24 @@ void report(benchmark::State& state, double flops_per_iteration, const ProcessCp
   state.counters["FLOP"] = flops_per_iteration;
   state.counters["GFLOP/s"] = rate * 1e-9;
   state.counters["peak"] = rate / (xplore::bench::fma_peak().flops_per_s * threads_of(state));
+}
+
+// ---- the matrix product itself ----------------------------------------------------------
+
+// c (m x 256) = a (m x 256) * w^T (w: 256 x 256 row-major, transposed once per call), as a
+// 256-wide layer's forward: m = 256 (a batch) and m = 8192 (CEM's candidates for 128 states)
+void BM_Gemm(benchmark::State& state) {
+  const int m = static_cast<int>(state.range(1)), n = 256, k = 256;
+  const auto a = random_values(static_cast<std::size_t>(m) * k, 1), w = random_values(static_cast<std::size_t>(n) * k, 2);
+  std::vector<float> c(static_cast<std::size_t>(m) * n), storage;
+  namespace d = xplore::nn::detail;
+  const ProcessCpuTimer loop;
+  for (auto _ : state) {
+    const auto b = d::prepare_b(k, n, w.data(), k, true, storage);
+    d::gemm(m, a.data(), k, false, b, c.data(), n, d::Epilogue{.accumulate = false}, threads_of(state));
+    benchmark::DoNotOptimize(c.data());
+  }
+  report(state, 2.0 * m * n * k, loop);
 }
 
 // ---- network workloads ------------------------------------------------------------------
@@ -236,6 +255,7 @@ void BM_EnvStep(benchmark::State& state) {
 
 void thread_args(benchmark::internal::Benchmark* b) { b->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond); }
 
+BENCHMARK(BM_Gemm)->ArgNames({"threads", "m"})->ArgsProduct({{1, 2}, {256, 8192}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_MlpTrainStep)->Apply(thread_args);
 BENCHMARK(BM_CemAct)->Apply(thread_args)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CemTargets)->Apply(thread_args);

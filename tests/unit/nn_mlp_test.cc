@@ -16,44 +16,7 @@
 #include "xplore/rng.h"
 #include "xplore/stats.h"
 
-// count heap allocations by interposing glibc's malloc (operator new comes through it, and
-// so do Eigen's aligned allocations); sanitizer builds keep their own malloc
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || \
-    __has_feature(memory_sanitizer)
-#define XPLORE_SANITIZED 1
-#endif
-#endif
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-#define XPLORE_SANITIZED 1
-#endif
-#if defined(__GLIBC__) && !defined(XPLORE_SANITIZED)
-#define XPLORE_COUNT_MALLOC 1
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-void note_allocation() {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-}
-}  // namespace
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* p, std::size_t size);
-void* malloc(std::size_t size) noexcept {
-  note_allocation();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) noexcept {
-  note_allocation();
-  return __libc_calloc(count, size);
-}
-void* realloc(void* p, std::size_t size) noexcept {
-  note_allocation();
-  return __libc_realloc(p, size);
-}
-}
-#endif
+#include "support/count_allocations.h"
 
 namespace xplore::nn {
 namespace {
@@ -418,7 +381,7 @@ TEST(Mlp, LoadRejectsAnotherShapeWithBothShapesInTheMessage) {
   EXPECT_THROW(net.load(reader, "actor"), ArchiveError);
 }
 
-#if defined(XPLORE_COUNT_MALLOC)
+#if defined(XPLORE_COUNT_ALLOCS)
 TEST(NoAllocation, WarmLayersOptimisersCemAndStatsAllocateNothing) {
   constexpr int kState = 17, kAction = 6, kBatch = 64, kSamples = 32;
   Mlp critic({kState + kAction, 256, 256, 1}, Activation::relu);
@@ -450,12 +413,12 @@ TEST(NoAllocation, WarmLayersOptimisersCemAndStatsAllocateNothing) {
   };
   work(kBatch);  // warm-up at the largest size
 
-  g_allocations = 0;
+  g_allocs = 0;
   g_counting = true;
   work(kBatch);
   work(kBatch / 2 + 3);  // a smaller batch reuses the buffers
   g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(g_allocs.load(), 0);
 }
 #endif
 

@@ -22,6 +22,7 @@ namespace {
 constexpr Index kMr = 12;   // rows of c per kernel call
 constexpr Index kNr = 32;   // columns of c per kernel call: two vectors
 constexpr Index kKc = 256;  // k per pass: a packed A panel (12 KiB) stays in L1
+constexpr Index kMc = 20 * kMr;  // rows per pass over B's panels: their packed A (240 KiB) stays in L2
 constexpr Index kLanes = 16;
 
 Index round_up(Index x, Index to) { return (x + to - 1) / to * to; }
@@ -204,9 +205,10 @@ void tile(Index kc, const float* panel, const PreparedB& b, Index k0, Index j, f
   else kernel<4, false>(kc, panel, bj, b.ld, m0, m1, c + j, ldc, rows, store);
 }
 
-// Rows [i_begin, i_end) of c, every column, every k block, in 12-row blocks. For each k
-// block and 32-column panel of B, every block of rows goes through before the next panel,
-// so the panel (32 x 256 floats) stays in L1 while A's packed panels stream past it. A
+// Rows [i_begin, i_end) of c, every column, every k block, in 12-row blocks, kMc rows at
+// a time. For each k block and 32-column panel of B, every block of those rows goes through
+// before the next panel, so the panel (32 x 256 floats) stays in L1 while A's packed
+// panels stream past it from L2. A
 // comes from prepared panels (panels != nullptr: block-major, k-major inside, 12 rows per
 // k) or is packed here, one k block at a time.
 struct RowRanges {
@@ -222,9 +224,14 @@ struct RowRanges {
   Index blocks_per_part;
 
   void operator()(int part, int /*worker*/) const {
-    static thread_local std::vector<float> own;
     const Index i_begin = static_cast<Index>(part) * blocks_per_part * kMr;
     const Index i_end = std::min(m, i_begin + blocks_per_part * kMr);
+    for (Index i = i_begin; i < i_end; i += kMc) rows(i, std::min(i_end, i + kMc));
+  }
+
+  // rows [i_begin, i_end), at most kMc of them
+  void rows(Index i_begin, Index i_end) const {
+    static thread_local std::vector<float> own;
     for (Index k0 = 0; k0 < k; k0 += kKc) {
       const Index kc = std::min(kKc, k - k0);
       if (!panels) {
@@ -235,7 +242,7 @@ struct RowRanges {
       auto panel_of = [&](Index i0) {
         return panels ? panels + i0 * k + k0 * kMr : own.data() + (i0 - i_begin) * kc;
       };
-      // biases once, on the first k block; ReLU once, on the last
+      // biases once, on the first k block; ReLU and the mask once, on the last
       const bool first = k0 == 0, last = k0 + kc == k;
       auto store_of = [&](Index i0) {
         return Store{!first || epilogue.accumulate, first && epilogue.row_bias ? epilogue.row_bias + i0 : nullptr,

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <exception>
@@ -26,8 +27,10 @@ inline void cpu_relax() {
 #endif
 }
 
-// pauses a worker spins through before it sleeps: a few tens of microseconds
-constexpr int kSpins = 4000;
+// how long a worker spins for the next job before it sleeps: longer than the serial gaps
+// between the products of one training step, far shorter than a step between two
+// training phases (waking a sleeping worker costs tens of microseconds in a VM)
+constexpr auto kSpin = std::chrono::microseconds(300);
 
 // set while this thread runs a part: a job started from inside a part runs inline, as
 // the pool's threads are all taken by the outer job
@@ -101,12 +104,11 @@ class Pool {
   void work(int index, std::uint64_t seen) {
     for (;;) {
       std::uint64_t now;
+      const auto spin_until = std::chrono::steady_clock::now() + kSpin;
       int spins = 0;
       while ((now = generation_.load(std::memory_order_acquire)) == seen) {
-        if (++spins < kSpins) {
-          cpu_relax();
-          continue;
-        }
+        cpu_relax();
+        if (++spins % 64 != 0 || std::chrono::steady_clock::now() < spin_until) continue;
         std::unique_lock lock(wake_mutex_);
         wake_.wait(lock, [&] { return generation_.load(std::memory_order_acquire) != seen; });
       }
