@@ -22,7 +22,8 @@ namespace {
 constexpr Index kMr = 12;   // rows of c per kernel call
 constexpr Index kNr = 32;   // columns of c per kernel call: two vectors
 constexpr Index kKc = 256;  // k per pass: a packed A panel (12 KiB) stays in L1
-constexpr Index kMc = 20 * kMr;  // rows per pass over B's panels: their packed A (240 KiB) stays in L2
+constexpr Index kMc = 20 * kMr;
+constexpr double kMinMacsPerThread = 1 << 20;  // about 5 us of work  // rows per pass over B's panels: their packed A (240 KiB) stays in L2
 constexpr Index kLanes = 16;
 
 Index round_up(Index x, Index to) { return (x + to - 1) / to * to; }
@@ -281,6 +282,10 @@ void run_blocks(RowRanges& job, int threads) {
       }
     return;
   }
+  // no more threads than the product has work for (handing a part to a worker costs about
+  // a microsecond; a layer with 6 inputs or 1 output is done sooner on one thread)
+  const double macs = static_cast<double>(job.m) * static_cast<double>(job.b->n) * static_cast<double>(job.k);
+  threads = std::min(threads, std::max(1, static_cast<int>(macs / kMinMacsPerThread)));
   // a few parts per thread, so a thread that was descheduled holds the others up less
   const Index blocks = (job.m + kMr - 1) / kMr;
   const Index parts = threads <= 1 ? 1 : std::min<Index>(blocks, 4 * threads);
