@@ -128,7 +128,7 @@ void BM_Gemm(benchmark::State& state) {
   namespace d = xplore::nn::detail;
   const ProcessCpuTimer loop;
   for (auto _ : state) {
-    const auto b = d::prepare_b(k, n, w.data(), k, true, storage);
+    const auto b = d::prepare_b(k, n, w.data(), k, true, storage, threads_of(state));
     d::gemm(m, a.data(), k, false, b, c.data(), n, d::Epilogue{.accumulate = false}, threads_of(state));
     benchmark::DoNotOptimize(c.data());
   }

@@ -48,7 +48,7 @@ void gemm_add(Index m, Index n, Index k, const float* a, Index lda, bool ta, con
   if (n == 1 && ldc == 1 && (tb || ldb == 1)) return gemv_add(m, k, a, lda, ta, b, c);
   // one output row: c^T = op(b)^T * a_vector, op(b)^T is b itself when tb
   if (m == 1 && (!ta || lda == 1)) return gemv_add(n, k, b, ldb, !tb, a, c);
-  const PreparedB prepared = prepare_b(k, n, b, ldb, tb, workspace);
+  const PreparedB prepared = prepare_b(k, n, b, ldb, tb, workspace, threads);
   gemm(m, a, lda, ta, prepared, c, ldc, Epilogue{}, threads);
 }
 

@@ -40,8 +40,10 @@ struct PreparedB {
 
 // op(a) is m x k (a is stored k x m when ta); `storage` holds the panels when made.
 PreparedA prepare_a(Index m, Index k, const float* a, Index lda, bool ta, std::vector<float>& storage);
-// op(b) is k x n (b is stored n x k when tb); `storage` holds the copy when one is made.
-PreparedB prepare_b(Index k, Index n, const float* b, Index ldb, bool tb, std::vector<float>& storage);
+// op(b) is k x n (b is stored n x k when tb); `storage` holds the copy when one is made,
+// by up to `threads` threads.
+PreparedB prepare_b(Index k, Index n, const float* b, Index ldb, bool tb, std::vector<float>& storage,
+                    int threads = 1);
 
 // Floats of storage prepare_a / prepare_b need (0 when they keep a view).
 std::size_t prepared_a_floats(Index m, Index k);

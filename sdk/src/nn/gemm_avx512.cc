@@ -31,7 +31,7 @@ Index round_up(Index x, Index to) { return (x + to - 1) / to * to; }
 __mmask16 lanes_mask(Index n) { return n >= kLanes ? __mmask16(0xffff) : __mmask16((1u << n) - 1u); }
 
 // r[0..16) = the 16 x 16 tile whose row i is r[i], transposed in registers
-void transpose16(__m512 r[16]) {
+[[gnu::always_inline]] inline void transpose16(__m512 r[16]) {
   __m512 t[16];
   for (int i = 0; i < 16; i += 2) {
     t[i] = _mm512_unpacklo_ps(r[i], r[i + 1]);
@@ -316,22 +316,29 @@ PreparedA prepare_a(Index m, Index k, const float* a, Index lda, bool ta, std::v
   return {out, 0, false, true, m, k};
 }
 
-PreparedB prepare_b(Index k, Index n, const float* b, Index ldb, bool tb, std::vector<float>& storage) {
+PreparedB prepare_b(Index k, Index n, const float* b, Index ldb, bool tb, std::vector<float>& storage, int threads) {
   if (!tb) return {b, ldb, false, k, n};
-  // transpose b (n x k) into a k x n copy with 64-byte aligned rows, 16 x 16 tiles at a time
+  // transpose b (n x k) into a k x n copy with 64-byte aligned rows, 16 x 16 tiles at a
+  // time, a column of tiles per part
   const Index ld = round_up(n, kLanes);
   grow(storage, prepared_b_floats(k, n, tb));
   float* out = align64(storage.data());
-  for (Index j0 = 0; j0 < n; j0 += kLanes)
+  auto columns = [&](int part, int) {
+    const Index j0 = static_cast<Index>(part) * kLanes;
+    const Index jn = std::min(kLanes, n - j0);
+    const __mmask16 j_mask = lanes_mask(jn);
     for (Index k0 = 0; k0 < k; k0 += kLanes) {
-      const Index jn = std::min(kLanes, n - j0), kn = std::min(kLanes, k - k0);
-      const __mmask16 k_mask = lanes_mask(kn), j_mask = lanes_mask(jn);
+      const Index kn = std::min(kLanes, k - k0);
+      const __mmask16 k_mask = lanes_mask(kn);
       __m512 r[16];
       for (Index j = 0; j < 16; ++j)
         r[j] = j < jn ? _mm512_maskz_loadu_ps(k_mask, b + (j0 + j) * ldb + k0) : _mm512_setzero_ps();
       transpose16(r);
       for (Index kk = 0; kk < kn; ++kk) _mm512_mask_storeu_ps(out + (k0 + kk) * ld + j0, j_mask, r[kk]);
     }
+  };
+  const double values = static_cast<double>(n) * static_cast<double>(k);
+  parallel_for(values >= 32768 ? threads : 1, static_cast<int>((n + kLanes - 1) / kLanes), columns);
   return {out, ld, false, k, n};
 }
 

@@ -122,7 +122,7 @@ PreparedA prepare_a(Index m, Index k, const float* a, Index lda, bool ta, std::v
   return {a, lda, ta, false, m, k};
 }
 
-PreparedB prepare_b(Index k, Index n, const float* b, Index ldb, bool tb, std::vector<float>&) {
+PreparedB prepare_b(Index k, Index n, const float* b, Index ldb, bool tb, std::vector<float>&, int) {
   return {b, ldb, tb, k, n};
 }
 

@@ -191,7 +191,7 @@ std::span<const float> Mlp::forward(const float* x, int rows) {
       continue;
     }
     // y = x W^T + b, the ReLU fused into the product's stores
-    const auto wt = detail::prepare_b(in, out, w, in, true, gemm_ws_);
+    const auto wt = detail::prepare_b(in, out, w, in, true, gemm_ws_, threads_);
     const detail::Epilogue e{.accumulate = false, .col_bias = b, .relu = act == Activation::relu};
     detail::gemm(rows, acts_[l].data(), in, false, wt, y, out, e, threads_);
     if (act != Activation::relu) apply_activation(act, {y, n});
