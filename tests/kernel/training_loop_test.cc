@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,9 @@ const Case kCases[] = {
     {"qxplore_ddqn_deep_sea", "experiments/deep_sea/deep_sea_qxplore.toml", {"trainer.batch_size=32"}},
     {"conv_ddqn_breakout", "experiments/minatar/breakout_ddqn.toml", {"trainer.batch_size=8"}},
 };
+
+// gtest names a parameter by its bytes otherwise
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
 // The trainer's steady state, one iteration: every actor acts and stores, then one update.
 class Loop {
@@ -148,13 +152,17 @@ std::vector<std::uint8_t> state_after(const Case& c, int threads, int iterations
   return out.serialize();
 }
 
-TEST_P(TrainingLoop, GivesTheSameBitsAtAnyThreadCount) {
-  const auto& [c, threads] = GetParam();
-  if (threads == 1) GTEST_SKIP() << "compared against one thread";
+class TrainingLoopBits : public ::testing::TestWithParam<Case> {};
+
+TEST_P(TrainingLoopBits, AreTheSameAtOneTwoAndThreeThreads) {
+  const Case& c = GetParam();
   const auto one = state_after(c, 1, 150);
-  EXPECT_EQ(one, state_after(c, threads, 150)) << c.name << ": " << threads << " threads against one";
-  EXPECT_EQ(one, state_after(c, threads + 1, 150)) << c.name << ": " << threads + 1 << " threads against one";
+  EXPECT_EQ(one, state_after(c, 2, 150)) << c.name << ": 2 threads against one";
+  EXPECT_EQ(one, state_after(c, 3, 150)) << c.name << ": 3 threads against one";
 }
+
+INSTANTIATE_TEST_SUITE_P(Manifests, TrainingLoopBits, ::testing::ValuesIn(kCases),
+                         [](const auto& info) { return std::string(info.param.name); });
 
 INSTANTIATE_TEST_SUITE_P(Manifests, TrainingLoop, ::testing::Combine(::testing::ValuesIn(kCases), ::testing::Values(1, 2)),
                          [](const auto& info) {

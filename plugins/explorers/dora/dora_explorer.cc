@@ -186,6 +186,7 @@ DoraExplorer::DoraExplorer(Config config, const ExplorerContext& context)
   nn::AdamConfig adam;
   adam.lr = static_cast<float>(config_.lr);
   adam_ = nn::Adam(e_net_.num_params(), adam);
+  adam_.set_threads(context.threads);
 
   // scratch for one E step
   const std::size_t b = config_.batch_size;

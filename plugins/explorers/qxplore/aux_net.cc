@@ -20,6 +20,7 @@ AuxNet::AuxNet(int input_dim, const AuxConfig& config, Rng init, bool with_targe
     target_.set_threads(std::max(1, config.threads));
   }
   adam_ = nn::Adam(net_.num_params(), nn::AdamConfig{.lr = static_cast<float>(config.lr)});
+  adam_.set_threads(config.threads);
 }
 
 std::span<const float> AuxNet::predict(const float* x, int rows) { return net_.forward(x, rows); }

@@ -135,6 +135,7 @@ Td3Cem::Td3Cem(const Config& config, const LearnerContext& ctx) : config_(config
   for (int i = 0; i < 2; ++i) {
     critics_[i].set_threads(threads);
     target_critics_[i].set_threads(threads);
+    critic_opts_[i].set_threads(threads);
   }
   if (config_.policy == PolicyKind::actor) {
     const auto actor_sizes = layer_sizes(obs_dim_, config_.hidden, config_.layers, act_dim_);
@@ -146,6 +147,7 @@ Td3Cem::Td3Cem(const Config& config, const LearnerContext& ctx) : config_(config
     actor_opt_ = nn::Adam(actor_.num_params(), nn::AdamConfig{.lr = config_.actor_lr});
     actor_.set_threads(threads);
     target_actor_.set_threads(threads);
+    actor_opt_.set_threads(threads);
   }
 
   cem_ = nn::Cem(act_dim_, nn::CemConfig{.samples = config_.cem_samples,
@@ -201,6 +203,7 @@ void Td3Cem::act(std::span<const float> obs, ActMode mode, std::span<float> acti
     // (or any other act() call) never shift the numbers of training
     const std::string_view bytes(reinterpret_cast<const char*>(obs.data()), obs.size_bytes());
     Rng per_obs = act_cem_rng_.derive(hash_name(bytes));
+    const nn::Mlp::FrozenWeights frozen(critics_[0]);  // one weight packing for every CEM iteration
     cem_.maximize(1, per_obs, score_fn_, act_norm_.data());
   }
   to_env_units(act_norm_.data(), action.data());
@@ -251,6 +254,7 @@ void Td3Cem::next_actions(const float* next_obs, int rows, Rng& cem_rng, float* 
     // one CEM problem per batch row, over the target Q1
     score_net_ = &target_critics_[0];
     score_obs_ = next_obs;
+    const nn::Mlp::FrozenWeights frozen(target_critics_[0]);
     cem_.maximize(rows, cem_rng, score_fn_, out);
   }
 }

@@ -57,6 +57,7 @@ RndBonus::RndBonus(std::size_t obs_dim, const RndConfig& config, Rng rng)
   nn::AdamConfig adam;
   adam.lr = config.lr;
   optimizer_ = nn::Adam(predictor_.num_params(), adam);
+  optimizer_.set_threads(config.threads);
 }
 
 void RndBonus::observe(std::span<const float> obs) {

@@ -281,15 +281,20 @@ std::span<const float> Mlp::forward_grouped(const float* group_x, int groups, in
            gemm_ws_);
 
   // every layer's weights packed once for all chunks: layer 0's row part, then W1, W2, ...
+  // (once for all the calls a FrozenWeights covers)
+  const bool reuse = frozen_ && packed_valid_ && packed_group_dim_ == group_dim;
   panels_.resize(static_cast<std::size_t>(layers));
-  panel_data_.resize(static_cast<std::size_t>(layers));
-  for (int l = 0; l < layers; ++l) {
+  panel_offset_.resize(static_cast<std::size_t>(layers));
+  for (int l = 0; l < layers && !reuse; ++l) {
     const Index lin = l == 0 ? row_dim : sizes_[l];
     const Index ld = sizes_[l];
     const float* w = params_.data() + w_offset_[l] + (l == 0 ? group_dim : 0);
     const auto i = static_cast<std::size_t>(l);
-    panel_data_[i] = detail::prepare_a(sizes_[l + 1], lin, w, ld, false, panels_[i]).data;
+    panel_offset_[i] = static_cast<std::size_t>(
+        detail::prepare_a(sizes_[l + 1], lin, w, ld, false, panels_[i]).data - panels_[i].data());
   }
+  packed_valid_ = frozen_;
+  packed_group_dim_ = group_dim;
 
   // the rows go through the whole network a chunk at a time, so the layer outputs stay in
   // cache however many candidates there are; chunks are shared among the threads, or, when
@@ -333,7 +338,8 @@ void Mlp::forward_chunk(ChunkScratch& s, const float* row_x, int row_dim, int ro
   }
   auto panels = [&](int l) {
     const Index lin = l == 0 ? row_dim : sizes_[l];
-    return detail::PreparedA{panel_data_[static_cast<std::size_t>(l)], 0, false, true, sizes_[l + 1], lin};
+    const auto i = static_cast<std::size_t>(l);
+    return detail::PreparedA{panels_[i].data() + panel_offset_[i], 0, false, true, sizes_[l + 1], lin};
   };
   auto activate = [&](int l, float* out, const detail::Epilogue& e) {
     const Activation act = l + 1 == layers ? output_ : hidden_;

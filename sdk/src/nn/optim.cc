@@ -1,6 +1,8 @@
 // Adam and RMSProp over flat parameter spans, following PyTorch's update rules.
 #include "xplore/nn/optim.h"
 
+#include "parallel.h"
+
 // GCC 12 warns about _mm512_undefined_ps inside its own AVX-512 headers (a false positive),
 // and Eigen 3.4 has unused variables when it is not included as a system header
 #pragma GCC diagnostic push
@@ -69,19 +71,26 @@ void Adam::step(std::span<float> params, std::span<const float> grads) {
                va2 = _mm512_set1_ps(1.0f - b2), vstep = _mm512_set1_ps(step_size),
                vc2 = _mm512_set1_ps(sqrt_correction2), veps = _mm512_set1_ps(eps);
   const std::size_t n = m_.size();
-  for (std::size_t i = 0; i < n; i += 16) {
-    const __mmask16 k = n - i >= 16 ? __mmask16(0xffff) : __mmask16((1u << (n - i)) - 1u);
-    const __m512 g = _mm512_maskz_loadu_ps(k, grads.data() + i);
-    const __m512 m = _mm512_add_ps(_mm512_mul_ps(vb1, _mm512_maskz_loadu_ps(k, m_.data() + i)), _mm512_mul_ps(va1, g));
-    const __m512 v = _mm512_add_ps(_mm512_mul_ps(vb2, _mm512_maskz_loadu_ps(k, v_.data() + i)),
-                                   _mm512_mul_ps(va2, _mm512_mul_ps(g, g)));
-    const __m512 denom = _mm512_add_ps(_mm512_div_ps(_mm512_sqrt_ps(v), vc2), veps);
-    const __m512 p = _mm512_sub_ps(_mm512_maskz_loadu_ps(k, params.data() + i),
-                                   _mm512_div_ps(_mm512_mul_ps(vstep, m), denom));
-    _mm512_mask_storeu_ps(m_.data() + i, k, m);
-    _mm512_mask_storeu_ps(v_.data() + i, k, v);
-    _mm512_mask_storeu_ps(params.data() + i, k, p);
-  }
+  // parts of 4096 parameters (a multiple of 16), shared among the threads
+  constexpr std::size_t kPart = 4096;
+  auto part = [&](int index, int) {
+    const std::size_t begin = static_cast<std::size_t>(index) * kPart, end = std::min(n, begin + kPart);
+    for (std::size_t i = begin; i < end; i += 16) {
+      const __mmask16 k = end - i >= 16 ? __mmask16(0xffff) : __mmask16((1u << (end - i)) - 1u);
+      const __m512 g = _mm512_maskz_loadu_ps(k, grads.data() + i);
+      const __m512 m =
+          _mm512_add_ps(_mm512_mul_ps(vb1, _mm512_maskz_loadu_ps(k, m_.data() + i)), _mm512_mul_ps(va1, g));
+      const __m512 v = _mm512_add_ps(_mm512_mul_ps(vb2, _mm512_maskz_loadu_ps(k, v_.data() + i)),
+                                     _mm512_mul_ps(va2, _mm512_mul_ps(g, g)));
+      const __m512 denom = _mm512_add_ps(_mm512_div_ps(_mm512_sqrt_ps(v), vc2), veps);
+      const __m512 p = _mm512_sub_ps(_mm512_maskz_loadu_ps(k, params.data() + i),
+                                     _mm512_div_ps(_mm512_mul_ps(vstep, m), denom));
+      _mm512_mask_storeu_ps(m_.data() + i, k, m);
+      _mm512_mask_storeu_ps(v_.data() + i, k, v);
+      _mm512_mask_storeu_ps(params.data() + i, k, p);
+    }
+  };
+  detail::parallel_for(n >= 4 * kPart ? threads_ : 1, static_cast<int>((n + kPart - 1) / kPart), part);
 #else
   Block p, g, m, v;
   for (std::size_t i = 0; i < m_.size(); i += kBlock) {

@@ -24,6 +24,9 @@ class Adam {
   // One step: params -= lr * mhat / (sqrt(vhat) + eps), PyTorch's formulation.
   void step(std::span<float> params, std::span<const float> grads);
   const AdamConfig& config() const { return config_; }
+  // Threads that share a step (1, the default: the caller alone); every parameter's update
+  // is the same whichever thread makes it.
+  void set_threads(int threads) { threads_ = threads < 1 ? 1 : threads; }
   // Steps taken so far (the t of the bias corrections).
   std::uint64_t steps() const { return t_; }
   void save(ArchiveWriter& out, std::string_view name) const;
@@ -33,6 +36,7 @@ class Adam {
   AdamConfig config_;
   std::vector<float> m_, v_;
   std::uint64_t t_ = 0;
+  int threads_ = 1;
 };
 
 struct RmsPropConfig {
