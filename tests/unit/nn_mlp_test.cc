@@ -237,6 +237,33 @@ TEST(Mlp, ForwardGroupedEqualsForwardOnConcatenatedInputs) {
   check_grouped({4, 3}, Activation::relu, Activation::identity, 1, 3, 150);
 }
 
+TEST(Mlp, FrozenWeightsReuseOnePackingAndLetGoAfterwards) {
+  Mlp net({23, 64, 64, 1}, Activation::relu);
+  Rng rng(12);
+  net.init(rng);
+  const std::vector<float> states = random_vector(4 * 17, rng), actions = random_vector(4 * 32 * 6, rng);
+  auto scores = [&] {
+    const auto q = net.forward_grouped(states.data(), 4, 17, actions.data(), 32);
+    return std::vector<float>(q.begin(), q.end());
+  };
+  const auto before = scores();
+  std::vector<float> changed;
+  {
+    const Mlp::FrozenWeights frozen(net);
+    EXPECT_EQ(scores(), before);
+    EXPECT_EQ(scores(), before) << "the reused packing gives the same bits";
+    net.params()[net.params().size() / 2] += 1.0f;  // a change the frozen network must not see
+    EXPECT_EQ(scores(), before);
+  }
+  // the scope has ended: the next call packs the current weights
+  changed = scores();
+  EXPECT_NE(changed, before);
+  Mlp fresh({23, 64, 64, 1}, Activation::relu);
+  fresh.copy_from(net);
+  const auto q = fresh.forward_grouped(states.data(), 4, 17, actions.data(), 32);
+  EXPECT_EQ(changed, std::vector<float>(q.begin(), q.end()));
+}
+
 TEST(Mlp, AdamFitsSine) {
   constexpr int kPoints = 128;
   std::vector<float> x(kPoints), target(kPoints);
