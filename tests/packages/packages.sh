@@ -80,7 +80,7 @@ dpkg-deb -x "$runtime" "$root"
 dpkg-deb -x "$sdk" "$root"
 xplore=$root/usr/bin/xplore
 unset XPLORE_PLUGIN_PATH LD_LIBRARY_PATH
-ldd "$xplore" | grep -q "libxplore_sdk.so.* => $root/usr/bin/../lib/" || fail "the packaged xplore loads another libxplore_sdk: $(ldd "$xplore" | grep xplore)"
+grep -q "libxplore_sdk.so.* => $root/usr/bin/../lib/" <<<"$(ldd "$xplore")" || fail "the packaged xplore loads another libxplore_sdk: $(ldd "$xplore" | grep xplore)"
 "$xplore" plugins >"$work/plugins.txt" 2>&1 || fail "xplore plugins: $(cat "$work/plugins.txt")"
 loaded=$(awk '$1 == "plugin" { print $NF }' "$work/plugins.txt")
 [[ $(wc -w <<<"$loaded") == "${#plugins[@]}" ]] || fail "the packaged xplore loads $(wc -w <<<"$loaded") plugins: $loaded"

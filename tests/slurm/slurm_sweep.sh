@@ -108,13 +108,13 @@ grep -q "nothing to submit" "$work/second.txt" || fail "resubmission: $(cat "$wo
 # is no longer in the queue (killed with its node): only those two go to Slurm
 rm -rf "$sweep/uniform/seed2" "$sweep/status/uniform_seed2"
 echo "running 4242 node-that-died $(date +%s)" >"$sweep/status/gaussian_seed1"
-"$xplore" sweep status "$sweep" | grep -q "4 runs:  2 done  1 running  1 pending$" || fail "status: $("$xplore" sweep status "$sweep")"
+grep -q "4 runs:  2 done  1 running  1 pending$" <<<"$("$xplore" sweep status "$sweep")" || fail "status: $("$xplore" sweep status "$sweep")"
 job=$(submit third)
 [[ -n $job ]] || fail "the lost runs were not submitted: $(cat "$work/third.txt")"
 grep -q "2 runs to start (1 of them marked running but gone from Slurm's queue" "$work/third.txt" || fail "resubmission: $(cat "$work/third.txt")"
 grep -q "^#SBATCH --array=0,3$" "$sweep/slurm/array.sbatch" || fail "array.sbatch: $(grep array "$sweep/slurm/array.sbatch")"
 wait_job "$job" 2
-"$xplore" sweep status "$sweep" | grep -q "4 runs:  4 done$" || fail "every run should be done again"
+grep -q "4 runs:  4 done$" <<<"$("$xplore" sweep status "$sweep")" || fail "every run should be done again"
 for log in uniform_seed2:2 gaussian_seed1:2 gaussian_seed2:1 uniform_seed1:1; do
   name=${log%:*} want=${log#*:}
   [[ $(grep -c "^=== " "$sweep/logs/$name.log") == "$want" ]] || fail "$name.log should hold $want attempts"
@@ -137,14 +137,14 @@ while [[ -n $(squeue -h -j "$job" 2>/dev/null) ]]; do
   ((SECONDS - t < 120)) || fail "job $job still queued 120 s after scancel"
   sleep 0.2
 done
-"$xplore" sweep status "$long" | grep -q "1 runs:  1 interrupted$" ||
+grep -q "1 runs:  1 interrupted$" <<<"$("$xplore" sweep status "$long")" ||
   fail "the cancelled run should show as interrupted (did it finish first?): $("$xplore" sweep status "$long")"
 job=$("$xplore" sweep "$here/slurm_long.toml" --backend slurm --output "$work" 2>&1 | tee "$work/long2.txt" |
   sed -n 's/^Submitted batch job \([0-9][0-9]*\).*/\1/p' | tee -a "$work/jobs")
 [[ -n $job ]] || fail "long sweep resubmission: $(cat "$work/long2.txt")"
 wait_job "$job" 1
 grep -q "^resume .* from step-" "$long/logs/long_seed3.log" || fail "the cancelled run did not resume from its checkpoint"
-"$xplore" sweep status "$long" | grep -q "1 runs:  1 done$" || fail "the resumed run should be done"
+grep -q "1 runs:  1 done$" <<<"$("$xplore" sweep status "$long")" || fail "the resumed run should be done"
 rows=$(($(wc -l <"$long/long/seed3/metrics.csv") - 1))
 [[ $rows == 20 ]] || fail "the resumed run has $rows metrics rows, expected 20"
 echo "cancelled, shown as interrupted, resumed from its checkpoint through Slurm: 20 metrics rows"

@@ -45,10 +45,10 @@ for _ in $(seq 1 1000); do
 done
 kill -9 -- -"$leader" 2>/dev/null || fail "the long run finished before it could be killed"
 wait "$leader" 2>/dev/null || true
-"$xplore" sweep status "$work/long" | grep -q "1 interrupted" || fail "a killed run should show as interrupted"
+grep -q "1 interrupted" <<<"$("$xplore" sweep status "$work/long")" || fail "a killed run should show as interrupted"
 "$xplore" sweep "$here/long_sweep.toml" --output "$work" --jobs 1 >"$work/long2.txt" 2>&1 || fail "resume: $(cat "$work/long2.txt")"
 grep -q "^resume .* from step-" "$work/long/logs/long_seed3.log" || fail "the interrupted run did not resume from its checkpoint"
-"$xplore" sweep status "$work/long" | grep -q "1 runs:  1 done" || fail "the resumed run should be done"
+grep -q "1 runs:  1 done" <<<"$("$xplore" sweep status "$work/long")" || fail "the resumed run should be done"
 rows=$(($(wc -l <"$work/long/long/seed3/metrics.csv") - 1))
 [[ $rows == 20 ]] || fail "the resumed run has $rows metrics rows, expected 20"
 echo "killed, shown as interrupted, resumed from its checkpoint: 20 metrics rows"
