@@ -148,26 +148,35 @@ inline void add_fma_peak_context() {
   benchmark::AddCustomContext("fma_peak", text);
 }
 
-// CPU time of this thread from construction: start one right before a benchmark's
-// `for (auto _ : state)` loop and hand it to report_flops after the loop.
+// CPU time from construction, of this thread (the default) or, with
+// CLOCK_PROCESS_CPUTIME_ID, of every thread of the process: start one right before a
+// benchmark's `for (auto _ : state)` loop and hand it to report_flops after the loop.
 class CpuTimer {
  public:
-  CpuTimer() : start_(detail::thread_cpu_seconds()) {}
-  double seconds() const { return detail::thread_cpu_seconds() - start_; }
+  explicit CpuTimer(clockid_t clock = CLOCK_THREAD_CPUTIME_ID) : clock_(clock), start_(now()) {}
+  double seconds() const { return now() - start_; }
 
  private:
+  double now() const {
+    timespec t{};
+    clock_gettime(clock_, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+  }
+  clockid_t clock_;
   double start_;
 };
 
-// Sets the counters FLOP (per iteration), GFLOP/s and peak (the fraction of fma_peak())
-// for a benchmark whose every iteration does `flops_per_iteration` FLOP, from the CPU
-// time of its loop (plain values, so the table shows no "/s" suffix).
-inline void report_flops(benchmark::State& state, double flops_per_iteration, const CpuTimer& loop) {
-  const double seconds = loop.seconds();
+// Sets the counters FLOP (per iteration), GFLOP/s and peak for a benchmark whose every
+// iteration does `flops_per_iteration` FLOP on `threads` threads: the rate is per
+// `threads` CPU seconds of the loop (a worker that spins waiting for work counts as busy;
+// time spent descheduled does not), and peak is its fraction of `threads` times fma_peak()
+// (plain values, so the table shows no "/s" suffix).
+inline void report_flops(benchmark::State& state, double flops_per_iteration, const CpuTimer& loop, int threads = 1) {
+  const double seconds = loop.seconds() / threads;
   const double rate = seconds > 0 ? flops_per_iteration * static_cast<double>(state.iterations()) / seconds : 0.0;
   state.counters["FLOP"] = flops_per_iteration;
   state.counters["GFLOP/s"] = rate * 1e-9;
-  state.counters["peak"] = rate / fma_peak().flops_per_s;
+  state.counters["peak"] = rate / (fma_peak().flops_per_s * threads);
 }
 
 }  // namespace xplore::bench

@@ -89,32 +89,11 @@ Mlp make_critic(std::uint64_t seed, int threads) {
   return net;
 }
 
-// CPU time of the whole process (every thread) from construction: start one right before
-// a benchmark's loop.
-class ProcessCpuTimer {
- public:
-  ProcessCpuTimer() : start_(now()) {}
-  double seconds() const { return now() - start_; }
-
- private:
-  static double now() {
-    timespec t{};
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-  }
-  double start_;
-};
-
-// FLOP per iteration, GFLOP/s and the fraction of the peak of `threads` cores, both per
-// `threads` CPU seconds of the process: on a shared machine time spent descheduled does not
-// count, and a worker that spins waiting for work counts as busy (plain values, so the
-// table shows no "/s" suffix)
-void report(benchmark::State& state, double flops_per_iteration, const ProcessCpuTimer& loop) {
-  const double busy = loop.seconds() / threads_of(state);
-  const double rate = flops_per_iteration * static_cast<double>(state.iterations()) / busy;
-  state.counters["FLOP"] = flops_per_iteration;
-  state.counters["GFLOP/s"] = rate * 1e-9;
-  state.counters["peak"] = rate / (xplore::bench::fma_peak().flops_per_s * threads_of(state));
+// the loop's CPU time over every thread, and the rate against `threads` cores' peak
+using xplore::bench::CpuTimer;
+CpuTimer process_timer() { return CpuTimer(CLOCK_PROCESS_CPUTIME_ID); }
+void report(benchmark::State& state, double flops_per_iteration, const CpuTimer& loop) {
+  xplore::bench::report_flops(state, flops_per_iteration, loop, threads_of(state));
 }
 
 // ---- the matrix product itself ----------------------------------------------------------
@@ -126,7 +105,7 @@ void BM_Gemm(benchmark::State& state) {
   const auto a = random_values(static_cast<std::size_t>(m) * k, 1), w = random_values(static_cast<std::size_t>(n) * k, 2);
   std::vector<float> c(static_cast<std::size_t>(m) * n), storage;
   namespace d = xplore::nn::detail;
-  const ProcessCpuTimer loop;
+  const CpuTimer loop = process_timer();
   for (auto _ : state) {
     const auto b = d::prepare_b(k, n, w.data(), k, true, storage, threads_of(state));
     d::gemm(m, a.data(), k, false, b, c.data(), n, d::Epilogue{.accumulate = false}, threads_of(state));
@@ -145,7 +124,7 @@ void BM_MlpTrainStep(benchmark::State& state) {
   const auto x = random_values(static_cast<std::size_t>(rows) * (kObs + kAct), 2);
   const auto target = random_values(rows, 3);
   std::vector<float> dy(rows);
-  const ProcessCpuTimer loop;
+  const CpuTimer loop = process_timer();
   for (auto _ : state) {
     net.zero_grad();
     const auto y = net.forward(x.data(), rows);
@@ -167,7 +146,7 @@ void run_cem(benchmark::State& state, int groups) {
   };
   std::vector<float> best(static_cast<std::size_t>(groups) * kAct);
   Rng rng(4);
-  const ProcessCpuTimer loop;
+  const CpuTimer loop = process_timer();
   for (auto _ : state) {
     const Mlp::FrozenWeights frozen(net);  // as the learner does around each maximisation
     cem.maximize(groups, rng, score, best.data());
@@ -218,7 +197,7 @@ void BM_Td3CemCriticUpdate(benchmark::State& state) {
   Rig rig(threads_of(state));
   Rng rng(8);
   rig.streams[0]->sample(rng, 0, rig.batch.size(), rig.batch);
-  const ProcessCpuTimer loop;
+  const CpuTimer loop = process_timer();
   for (auto _ : state) rig.x->learner->update(rig.batch);
   report(state, td3_update_flops(static_cast<double>(rig.batch.size())), loop);
 }
@@ -227,7 +206,7 @@ void BM_Td3CemCriticUpdate(benchmark::State& state) {
 // from Q's networks, Q's update, Qx's update
 void BM_QXploreIteration(benchmark::State& state) {
   Rig rig(threads_of(state));
-  const ProcessCpuTimer loop;
+  const CpuTimer loop = process_timer();
   for (auto _ : state) {
     rig.x->explorer->make_batch(rig.streams, rig.batch);
     rig.x->learner->update(rig.batch);

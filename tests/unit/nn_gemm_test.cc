@@ -70,7 +70,6 @@ void expect_near(const std::vector<float>& got, const std::vector<double>& want,
 
 TEST(Gemm, MatchesReferenceForEveryTransposeAndEdgeShape) {
   std::vector<float> workspace;
-  int products = 0;
   for (Index m : {1, 4, 5, 12, 13, 64, 257})
     for (Index n : {1, 3, 31, 33, 100})
       for (Index k : {1, 6, 256, 300})
@@ -81,9 +80,7 @@ TEST(Gemm, MatchesReferenceForEveryTransposeAndEdgeShape) {
             d::gemm_add(m, n, k, p.a.data(), p.lda, ta, p.b.data(), p.ldb, tb, p.c.data(), p.ldc, workspace);
             SCOPED_TRACE(::testing::Message() << m << "x" << n << "x" << k << " ta " << ta << " tb " << tb);
             expect_near(p.c, want, k, "gemm_add");
-            ++products;
           }
-  EXPECT_EQ(products, 7 * 5 * 4 * 4);
 }
 
 TEST(Gemm, OneRowProductsWithKeepMaskMatchTheReference) {

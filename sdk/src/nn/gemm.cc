@@ -22,6 +22,16 @@ using RowMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::Ro
 using ConstStridedMap = Eigen::Map<const RowMatrix, 0, Eigen::OuterStride<>>;
 using VectorMap = Eigen::Map<Eigen::VectorXf>;
 using ConstVectorMap = Eigen::Map<const Eigen::VectorXf>;
+
+// c (m, contiguous) += op(a) * b (k, contiguous)
+void gemv_add(Index m, Index k, const float* a, Index lda, bool ta, const float* b, float* c) {
+  VectorMap cv(c, m);
+  ConstVectorMap bv(b, k);
+  if (ta)
+    cv.noalias() += ConstStridedMap(a, k, m, Eigen::OuterStride<>(lda)).transpose() * bv;
+  else
+    cv.noalias() += ConstStridedMap(a, m, k, Eigen::OuterStride<>(lda)) * bv;
+}
 }  // namespace
 
 void grow(std::vector<float>& v, std::size_t n) {
@@ -32,13 +42,17 @@ bool is_gemv(Index m, Index n, bool ta, bool tb, Index lda, Index ldb, Index ldc
   return (n == 1 && ldc == 1 && (tb || ldb == 1)) || (m == 1 && (!ta || lda == 1));
 }
 
-void gemv_add(Index m, Index k, const float* a, Index lda, bool ta, const float* b, float* c) {
-  VectorMap cv(c, m);
-  ConstVectorMap bv(b, k);
-  if (ta)
-    cv.noalias() += ConstStridedMap(a, k, m, Eigen::OuterStride<>(lda)).transpose() * bv;
-  else
-    cv.noalias() += ConstStridedMap(a, m, k, Eigen::OuterStride<>(lda)) * bv;
+void apply_epilogue(const Epilogue& e, Index i0, Index rows, Index n, float* c_rows, Index ldc) {
+  if (!e.row_bias && !e.col_bias && !e.relu && !e.keep_positive) return;
+  for (Index i = 0; i < rows; ++i)
+    for (Index j = 0; j < n; ++j) {
+      float x = c_rows[i * ldc + j];
+      if (e.row_bias) x += e.row_bias[i0 + i];
+      if (e.col_bias) x += e.col_bias[j];
+      if (e.relu) x = x > 0.0f ? x : 0.0f;
+      if (e.keep_positive && !(e.keep_positive[(i0 + i) * ldc + j] > 0.0f)) x = 0.0f;
+      c_rows[i * ldc + j] = x;
+    }
 }
 
 void gemm_add(Index m, Index n, Index k, const float* a, Index lda, bool ta, const float* b, Index ldb, bool tb,

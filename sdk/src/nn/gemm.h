@@ -17,14 +17,12 @@ using Index = std::ptrdiff_t;  // Eigen::Index
 // Grows a buffer to at least n values; never shrinks, so a warm buffer is never reallocated.
 void grow(std::vector<float>& v, std::size_t n);
 
-// op(A) (m x k) made ready for products with any number of B's: packed 12-row panels
-// (AVX-512) or a view of the caller's A (Eigen: element (i, kk) at data[i * ld + kk], or
-// data[kk * ld + i] when transposed).
+// op(A) (m x k) made ready for products with any number of B's, in a caller-owned buffer:
+// packed 12-row panels (AVX-512), or a row-major copy (Eigen: element (i, kk) at
+// data[i * ld + kk]).
 struct PreparedA {
   const float* data = nullptr;
   Index ld = 0;
-  bool transposed = false;
-  bool packed = false;
   Index m = 0, k = 0;
 };
 
@@ -38,14 +36,17 @@ struct PreparedB {
   Index k = 0, n = 0;
 };
 
-// op(a) is m x k (a is stored k x m when ta); `storage` holds the panels when made.
+// op(a) is m x k (a is stored k x m when ta); the result lives at the start of `storage`.
 PreparedA prepare_a(Index m, Index k, const float* a, Index lda, bool ta, std::vector<float>& storage);
+// The m x k PreparedA that prepare_a left in `storage`, found again (after `storage` was
+// copied with its owner, say).
+PreparedA prepared_a_in(const std::vector<float>& storage, Index m, Index k);
 // op(b) is k x n (b is stored n x k when tb); `storage` holds the copy when one is made,
 // by up to `threads` threads.
 PreparedB prepare_b(Index k, Index n, const float* b, Index ldb, bool tb, std::vector<float>& storage,
                     int threads = 1);
 
-// Floats of storage prepare_a / prepare_b need (0 when they keep a view).
+// Floats of storage prepare_a / prepare_b need (prepare_b: 0 when it keeps a view).
 std::size_t prepared_a_floats(Index m, Index k);
 std::size_t prepared_b_floats(Index k, Index n, bool tb);
 
@@ -79,7 +80,9 @@ std::size_t gemm_workspace(Index m, Index n, Index k, bool tb = true);
 // True when gemm_add takes a matrix-vector path for these arguments (no workspace).
 bool is_gemv(Index m, Index n, bool ta, bool tb, Index lda, Index ldb, Index ldc);
 
-// Matrix-vector products, shared by both paths: c (m, contiguous) += op(a) * b (k, contiguous)
-void gemv_add(Index m, Index k, const float* a, Index lda, bool ta, const float* b, float* c);
+// The epilogue on rows [i0, i0 + rows) of c (c_rows points at row i0), every product
+// already added in: row and column biases, ReLU, the keep mask. Scalar; for the paths
+// that do not fuse it into their stores.
+void apply_epilogue(const Epilogue& e, Index i0, Index rows, Index n, float* c_rows, Index ldc);
 
 }  // namespace xplore::nn::detail

@@ -22,8 +22,8 @@ namespace {
 constexpr Index kMr = 12;   // rows of c per kernel call
 constexpr Index kNr = 32;   // columns of c per kernel call: two vectors
 constexpr Index kKc = 256;  // k per pass: a packed A panel (12 KiB) stays in L1
-constexpr Index kMc = 20 * kMr;
-constexpr double kMinMacsPerThread = 1 << 20;  // about 5 us of work  // rows per pass over B's panels: their packed A (240 KiB) stays in L2
+constexpr Index kMc = 20 * kMr;  // rows per pass over B's panels: their packed A (240 KiB) stays in L2
+constexpr double kMinMacsPerThread = 1 << 20;  // a thread's least work: about 5 us
 constexpr Index kLanes = 16;
 
 Index round_up(Index x, Index to) { return (x + to - 1) / to * to; }
@@ -90,64 +90,47 @@ struct Store {
   const float* keep;  // at the call's first row and column, rows ldc apart
 };
 
-// c[0..MR) x [0..32) = [c +] panel (MR x kc) * b (kc x 32 at stride ldb) [+ biases], ReLU;
-// only `rows` rows of c are written; kFull: all 32 columns are there (else the masks say
-// which)
-template <int MR, bool kFull>
-void kernel(Index kc, const float* panel, const float* b, Index ldb, __mmask16 m0, __mmask16 m1, float* c,
-            Index ldc, Index rows, const Store& store) {
-  __m512 acc0[MR], acc1[MR];
+// c[0..MR) x [0..16 NV) = [c +] panel (MR x kc) * b (kc x 16 NV at stride ldb)
+// [+ biases], ReLU, keep mask; only `rows` rows of c are written; kFull: all 16 NV columns
+// are there (else masks m[0..NV) say which). NV = 2 is the 12 x 32 tile; NV = 1 serves a
+// last panel of at most 16 columns without computing a wasted second half.
+template <int MR, int NV, bool kFull>
+void kernel(Index kc, const float* panel, const float* b, Index ldb, const __mmask16* m, float* c, Index ldc,
+            Index rows, const Store& store) {
+  auto load = [&](const float* p, int v) {
+    return kFull ? _mm512_loadu_ps(p + v * kLanes) : _mm512_maskz_loadu_ps(m[v], p + v * kLanes);
+  };
+  __m512 acc[NV][MR];
 #pragma GCC unroll 12
-  for (int r = 0; r < MR; ++r) acc0[r] = acc1[r] = _mm512_setzero_ps();
+  for (int r = 0; r < MR; ++r)
+    for (int v = 0; v < NV; ++v) acc[v][r] = _mm512_setzero_ps();
   for (Index kk = 0; kk < kc; ++kk) {
-    const __m512 b0 = kFull ? _mm512_loadu_ps(b) : _mm512_maskz_loadu_ps(m0, b);
-    const __m512 b1 = kFull ? _mm512_loadu_ps(b + kLanes) : _mm512_maskz_loadu_ps(m1, b + kLanes);
+    __m512 bv[NV];
+    for (int v = 0; v < NV; ++v) bv[v] = load(b, v);
 #pragma GCC unroll 12
     for (int r = 0; r < MR; ++r) {
       const __m512 x = _mm512_set1_ps(panel[r]);
-      acc0[r] = _mm512_fmadd_ps(x, b0, acc0[r]);
-      acc1[r] = _mm512_fmadd_ps(x, b1, acc1[r]);
+      for (int v = 0; v < NV; ++v) acc[v][r] = _mm512_fmadd_ps(x, bv[v], acc[v][r]);
     }
     b += ldb;
     panel += kMr;
   }
-  auto load = [&](const float* p, __mmask16 m) { return kFull ? _mm512_loadu_ps(p) : _mm512_maskz_loadu_ps(m, p); };
   const __m512 zero = _mm512_setzero_ps();
-  const __m512 cb0 = store.col_bias ? load(store.col_bias, m0) : zero;
-  const __m512 cb1 = store.col_bias ? load(store.col_bias + kLanes, m1) : zero;
+  __m512 cb[NV];
+  for (int v = 0; v < NV; ++v) cb[v] = store.col_bias ? load(store.col_bias, v) : zero;
 #pragma GCC unroll 12
   for (int r = 0; r < MR; ++r) {
     if (r >= rows) break;
     float* row = c + r * ldc;
-    __m512 v0 = acc0[r], v1 = acc1[r];
-    if (store.load_c) {
-      v0 = _mm512_add_ps(v0, load(row, m0));
-      v1 = _mm512_add_ps(v1, load(row + kLanes, m1));
-    }
-    if (store.row_bias) {
-      const __m512 rb = _mm512_set1_ps(store.row_bias[r]);
-      v0 = _mm512_add_ps(v0, rb);
-      v1 = _mm512_add_ps(v1, rb);
-    }
-    if (store.col_bias) {
-      v0 = _mm512_add_ps(v0, cb0);
-      v1 = _mm512_add_ps(v1, cb1);
-    }
-    if (store.relu) {
-      v0 = _mm512_max_ps(v0, zero);
-      v1 = _mm512_max_ps(v1, zero);
-    }
-    if (store.keep) {
-      const float* keep = store.keep + r * ldc;
-      v0 = _mm512_maskz_mov_ps(_mm512_cmp_ps_mask(load(keep, m0), zero, _CMP_GT_OQ), v0);
-      v1 = _mm512_maskz_mov_ps(_mm512_cmp_ps_mask(load(keep + kLanes, m1), zero, _CMP_GT_OQ), v1);
-    }
-    if (kFull) {
-      _mm512_storeu_ps(row, v0);
-      _mm512_storeu_ps(row + kLanes, v1);
-    } else {
-      _mm512_mask_storeu_ps(row, m0, v0);
-      _mm512_mask_storeu_ps(row + kLanes, m1, v1);
+    for (int v = 0; v < NV; ++v) {
+      __m512 y = acc[v][r];
+      if (store.load_c) y = _mm512_add_ps(y, load(row, v));
+      if (store.row_bias) y = _mm512_add_ps(y, _mm512_set1_ps(store.row_bias[r]));
+      if (store.col_bias) y = _mm512_add_ps(y, cb[v]);
+      if (store.relu) y = _mm512_max_ps(y, zero);
+      if (store.keep) y = _mm512_maskz_mov_ps(_mm512_cmp_ps_mask(load(store.keep + r * ldc, v), zero, _CMP_GT_OQ), y);
+      if (kFull) _mm512_storeu_ps(row + v * kLanes, y);
+      else _mm512_mask_storeu_ps(row + v * kLanes, m[v], y);
     }
   }
 }
@@ -188,30 +171,34 @@ void kernel_one_row(Index kc, const float* panel, const PreparedB& b, Index k0, 
 
 // One block of up to 12 rows by one 32-column panel (at column j) for one k block; the
 // smallest kernel that covers the rows: 12, 8 or 4 (same sums, fewer wasted lanes)
+// the smallest kernel that covers the rows (12, 8 or 4) and the columns (32 or 16): the
+// same sums, fewer wasted lanes
+template <int NV, bool kFull>
+void tile_rows(Index kc, const float* panel, const float* bj, Index ldb, const __mmask16* m, float* c, Index ldc,
+               Index rows, const Store& store) {
+  if (rows > 8) kernel<12, NV, kFull>(kc, panel, bj, ldb, m, c, ldc, rows, store);
+  else if (rows > 4) kernel<8, NV, kFull>(kc, panel, bj, ldb, m, c, ldc, rows, store);
+  else kernel<4, NV, kFull>(kc, panel, bj, ldb, m, c, ldc, rows, store);
+}
+
 void tile(Index kc, const float* panel, const PreparedB& b, Index k0, Index j, float* c, Index ldc, Index rows,
           Store store) {
   const float* bj = b.data + k0 * b.ld + j;
   if (store.col_bias) store.col_bias += j;
   if (store.keep) store.keep += j;
-  if (j + kNr <= b.n) {
-    if (rows > 8) kernel<12, true>(kc, panel, bj, b.ld, 0xffff, 0xffff, c + j, ldc, rows, store);
-    else if (rows > 4) kernel<8, true>(kc, panel, bj, b.ld, 0xffff, 0xffff, c + j, ldc, rows, store);
-    else kernel<4, true>(kc, panel, bj, b.ld, 0xffff, 0xffff, c + j, ldc, rows, store);
-    return;
-  }
   const Index left = b.n - j;
-  const __mmask16 m0 = lanes_mask(left), m1 = lanes_mask(std::max<Index>(0, left - kLanes));
-  if (rows > 8) kernel<12, false>(kc, panel, bj, b.ld, m0, m1, c + j, ldc, rows, store);
-  else if (rows > 4) kernel<8, false>(kc, panel, bj, b.ld, m0, m1, c + j, ldc, rows, store);
-  else kernel<4, false>(kc, panel, bj, b.ld, m0, m1, c + j, ldc, rows, store);
+  const __mmask16 m[2] = {lanes_mask(left), lanes_mask(std::max<Index>(0, left - kLanes))};
+  if (left >= kNr) tile_rows<2, true>(kc, panel, bj, b.ld, m, c + j, ldc, rows, store);
+  else if (left > kLanes) tile_rows<2, false>(kc, panel, bj, b.ld, m, c + j, ldc, rows, store);
+  else if (left == kLanes) tile_rows<1, true>(kc, panel, bj, b.ld, m, c + j, ldc, rows, store);
+  else tile_rows<1, false>(kc, panel, bj, b.ld, m, c + j, ldc, rows, store);
 }
 
 // Rows [i_begin, i_end) of c, every column, every k block, in 12-row blocks, kMc rows at
 // a time. For each k block and 32-column panel of B, every block of those rows goes through
 // before the next panel, so the panel (32 x 256 floats) stays in L1 while A's packed
-// panels stream past it from L2. A
-// comes from prepared panels (panels != nullptr: block-major, k-major inside, 12 rows per
-// k) or is packed here, one k block at a time.
+// panels stream past it from L2. A comes from prepared panels (panels != nullptr:
+// block-major, k-major inside, 12 rows per k) or is packed here, one k block at a time.
 struct RowRanges {
   Index m, k;
   const float* panels;
@@ -270,16 +257,9 @@ void run_blocks(RowRanges& job, int threads) {
   if (job.m == 0 || job.b->n == 0) return;
   if (job.k == 0) {
     // no products: the epilogue alone
-    for (Index i = 0; i < job.m; ++i)
-      for (Index j = 0; j < job.b->n; ++j) {
-        float& v = job.c[i * job.ldc + j];
-        float x = job.epilogue.accumulate ? v : 0.0f;
-        if (job.epilogue.row_bias) x += job.epilogue.row_bias[i];
-        if (job.epilogue.col_bias) x += job.epilogue.col_bias[j];
-        if (job.epilogue.relu) x = std::max(x, 0.0f);
-        if (job.epilogue.keep_positive && !(job.epilogue.keep_positive[i * job.ldc + j] > 0.0f)) x = 0.0f;
-        v = x;
-      }
+    if (!job.epilogue.accumulate)
+      for (Index i = 0; i < job.m; ++i) std::fill_n(job.c + i * job.ldc, job.b->n, 0.0f);
+    apply_epilogue(job.epilogue, 0, job.m, job.b->n, job.c, job.ldc);
     return;
   }
   // no more threads than the product has work for (handing a part to a worker costs about
@@ -295,9 +275,7 @@ void run_blocks(RowRanges& job, int threads) {
 
 }  // namespace
 
-std::size_t prepared_a_floats(Index m, Index k) {
-  return static_cast<std::size_t>(round_up(m, kMr) * k + kLanes);
-}
+std::size_t prepared_a_floats(Index m, Index k) { return static_cast<std::size_t>(round_up(m, kMr) * k); }
 
 std::size_t prepared_b_floats(Index k, Index n, bool tb) {
   if (!tb || k == 0 || n == 0) return 0;
@@ -309,12 +287,16 @@ std::size_t gemm_workspace(Index m, Index n, Index k, bool tb) {
   return prepared_b_floats(k, n, tb);
 }
 
+// panels at the very start of storage (not aligned: the kernel reads them a float at a
+// time), so prepared_a_in finds them again in a copy
 PreparedA prepare_a(Index m, Index k, const float* a, Index lda, bool ta, std::vector<float>& storage) {
   grow(storage, prepared_a_floats(m, k));
-  float* out = align64(storage.data());
-  for (Index i0 = 0; i0 < m; i0 += kMr) pack_a(a, lda, ta, i0, std::min(kMr, m - i0), 0, k, out + i0 * k);
-  return {out, 0, false, true, m, k};
+  for (Index i0 = 0; i0 < m; i0 += kMr)
+    pack_a(a, lda, ta, i0, std::min(kMr, m - i0), 0, k, storage.data() + i0 * k);
+  return prepared_a_in(storage, m, k);
 }
+
+PreparedA prepared_a_in(const std::vector<float>& storage, Index m, Index k) { return {storage.data(), 0, m, k}; }
 
 PreparedB prepare_b(Index k, Index n, const float* b, Index ldb, bool tb, std::vector<float>& storage, int threads) {
   if (!tb) return {b, ldb, false, k, n};

@@ -80,16 +80,7 @@ struct Slabs {
     if (!epilogue.accumulate)
       for (Index i = 0; i < rows; ++i) std::fill_n(c_rows + i * ldc, b->n, 0.0f);
     if (b->k > 0) product(i0, rows, c_rows);
-    if (!epilogue.row_bias && !epilogue.col_bias && !epilogue.relu && !epilogue.keep_positive) return;
-    for (Index i = 0; i < rows; ++i)
-      for (Index j = 0; j < b->n; ++j) {
-        float x = c_rows[i * ldc + j];
-        if (epilogue.row_bias) x += epilogue.row_bias[i0 + i];
-        if (epilogue.col_bias) x += epilogue.col_bias[j];
-        if (epilogue.relu) x = std::max(x, 0.0f);
-        if (epilogue.keep_positive && !(epilogue.keep_positive[(i0 + i) * ldc + j] > 0.0f)) x = 0.0f;
-        c_rows[i * ldc + j] = x;
-      }
+    apply_epilogue(epilogue, i0, rows, b->n, c_rows, ldc);
   }
 
   void product(Index i0, Index rows, float* c_rows) const {
@@ -114,13 +105,19 @@ struct Slabs {
 
 }  // namespace
 
-std::size_t prepared_a_floats(Index, Index) { return 0; }
+std::size_t prepared_a_floats(Index m, Index k) { return static_cast<std::size_t>(m * k); }
 std::size_t prepared_b_floats(Index, Index, bool) { return 0; }
 std::size_t gemm_workspace(Index, Index, Index, bool) { return 0; }
 
-PreparedA prepare_a(Index m, Index k, const float* a, Index lda, bool ta, std::vector<float>&) {
-  return {a, lda, ta, false, m, k};
+// a row-major copy of op(a), so the result lives in storage like the AVX-512 path's panels
+PreparedA prepare_a(Index m, Index k, const float* a, Index lda, bool ta, std::vector<float>& storage) {
+  grow(storage, prepared_a_floats(m, k));
+  for (Index i = 0; i < m; ++i)
+    for (Index kk = 0; kk < k; ++kk) storage[static_cast<std::size_t>(i * k + kk)] = ta ? a[kk * lda + i] : a[i * lda + kk];
+  return prepared_a_in(storage, m, k);
 }
+
+PreparedA prepared_a_in(const std::vector<float>& storage, Index m, Index k) { return {storage.data(), k, m, k}; }
 
 PreparedB prepare_b(Index k, Index n, const float* b, Index ldb, bool tb, std::vector<float>&, int) {
   return {b, ldb, tb, k, n};
@@ -135,7 +132,7 @@ void gemm(Index m, const float* a, Index lda, bool ta, const PreparedB& b, float
 }
 
 void gemm(const PreparedA& a, const PreparedB& b, float* c, Index ldc, const Epilogue& epilogue, int threads) {
-  gemm(a.m, a.data, a.ld, a.transposed, b, c, ldc, epilogue, threads);
+  gemm(a.m, a.data, a.ld, false, b, c, ldc, epilogue, threads);
 }
 
 }  // namespace xplore::nn::detail

@@ -185,8 +185,7 @@ std::span<const float> Mlp::forward(const float* x, int rows) {
     const Activation act = l + 1 == layers ? output_ : hidden_;
     if (detail::is_gemv(rows, out, false, true, in, in, out)) {
       fill_rows(y, rows, b, out);
-      detail::gemv_add(rows == 1 ? out : rows, in, rows == 1 ? w : acts_[l].data(), in, false,
-                       rows == 1 ? acts_[l].data() : w, y);
+      gemm_add(rows, out, in, acts_[l].data(), in, false, w, in, true, y, out, gemm_ws_);
       apply_activation(act, {y, n});
       continue;
     }
@@ -284,14 +283,12 @@ std::span<const float> Mlp::forward_grouped(const float* group_x, int groups, in
   // (once for all the calls a FrozenWeights covers)
   const bool reuse = frozen_ && packed_valid_ && packed_group_dim_ == group_dim;
   panels_.resize(static_cast<std::size_t>(layers));
-  panel_offset_.resize(static_cast<std::size_t>(layers));
   for (int l = 0; l < layers && !reuse; ++l) {
     const Index lin = l == 0 ? row_dim : sizes_[l];
     const Index ld = sizes_[l];
     const float* w = params_.data() + w_offset_[l] + (l == 0 ? group_dim : 0);
     const auto i = static_cast<std::size_t>(l);
-    panel_offset_[i] = static_cast<std::size_t>(
-        detail::prepare_a(sizes_[l + 1], lin, w, ld, false, panels_[i]).data - panels_[i].data());
+    detail::prepare_a(sizes_[l + 1], lin, w, ld, false, panels_[i]);
   }
   packed_valid_ = frozen_;
   packed_group_dim_ = group_dim;
@@ -338,8 +335,7 @@ void Mlp::forward_chunk(ChunkScratch& s, const float* row_x, int row_dim, int ro
   }
   auto panels = [&](int l) {
     const Index lin = l == 0 ? row_dim : sizes_[l];
-    const auto i = static_cast<std::size_t>(l);
-    return detail::PreparedA{panels_[i].data() + panel_offset_[i], 0, false, true, sizes_[l + 1], lin};
+    return detail::prepared_a_in(panels_[static_cast<std::size_t>(l)], sizes_[l + 1], lin);
   };
   auto activate = [&](int l, float* out, const detail::Epilogue& e) {
     const Activation act = l + 1 == layers ? output_ : hidden_;

@@ -119,7 +119,6 @@ class Mlp {
 
   std::vector<float> group_pre_;               // forward_grouped: the shared part per group
   std::vector<std::vector<float>> panels_;     // forward_grouped: each layer's packed weights
-  std::vector<std::size_t> panel_offset_;      // forward_grouped: where in panels_ they start (aligned)
   std::vector<ChunkScratch> chunk_scratch_;    // forward_grouped: one per thread
   std::vector<float> infer_out_;               // forward_grouped result
   std::vector<float> gemm_ws_;                 // transposed weights for the matrix products
