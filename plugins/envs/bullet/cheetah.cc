@@ -93,15 +93,7 @@ const char* BulletCheetah::id(CheetahTask task) {
 
 ParamSchema BulletCheetah::schema(CheetahTask task) {
   ParamSchema s;
-  const std::int64_t default_steps = task == CheetahTask::run ? 1000 : 500;
-  s.add_int("max_episode_steps", default_steps, "steps after which the episode is truncated").at_least(1);
-  s.add_real("reset_noise_scale", 0.1,
-             "start noise: qpos + U(-scale, scale), qvel + scale * N(0, 1) (Gym's 0.1)")
-      .range(0.0, 10.0);
-  if (task == CheetahTask::sparse) {
-    s.add_real("goal_x", 5.0, "the reward is 1 while the torso's x is strictly beyond this").range(0.0, 1000.0);
-    s.add_bool("symmetric", false, "reward |x| > goal_x (the EMI code's rule) instead of x > goal_x");
-  }
+  add_cheetah_task_params(s, task);
   // the MuJoCo tasks' last parameter, so their manifests (resolved ones too) load here
   s.add_string("model_dir", "", "must stay empty: the Bullet model is built in code (kept for MuJoCo manifests)");
   return s;
@@ -109,13 +101,7 @@ ParamSchema BulletCheetah::schema(CheetahTask task) {
 
 BulletCheetah::Config BulletCheetah::config_from(CheetahTask task, const Params& p) {
   Config c;
-  c.task = task;
-  c.max_episode_steps = static_cast<int>(p.get_int("max_episode_steps"));
-  c.reset_noise_scale = p.get_real("reset_noise_scale");
-  if (task == CheetahTask::sparse) {
-    c.goal_x = p.get_real("goal_x");
-    c.symmetric = p.get_bool("symmetric");
-  }
+  read_cheetah_task_params(task, p, c);
   if (!p.get_string("model_dir").empty()) {
     throw ParamError("model_dir", "the Bullet cheetah has no model file; leave model_dir empty");
   }

@@ -10,6 +10,7 @@
 #include <span>
 #include <vector>
 
+#include "../mujoco/cheetah_task.h"
 #include "../mujoco/episode.h"
 #include "xplore/env.h"
 #include "xplore/params.h"
@@ -17,7 +18,10 @@
 
 namespace xplore::bullet {
 
-enum class CheetahTask { run, sparse, local_max_escape };
+// the MuJoCo cheetah's tasks and parameters (engine-free, cheetah_task.h)
+using mujoco::CheetahTask;
+using mujoco::add_cheetah_task_params;
+using mujoco::read_cheetah_task_params;
 
 class BulletCheetah : public Env {
  public:

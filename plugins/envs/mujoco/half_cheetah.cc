@@ -21,28 +21,14 @@ const char* HalfCheetah::id(CheetahTask task) {
 
 ParamSchema HalfCheetah::schema(CheetahTask task) {
   ParamSchema s;
-  const std::int64_t default_steps = task == CheetahTask::run ? 1000 : 500;
-  s.add_int("max_episode_steps", default_steps, "steps after which the episode is truncated").at_least(1);
-  s.add_real("reset_noise_scale", 0.1,
-             "start noise: qpos + U(-scale, scale), qvel + scale * N(0, 1) (Gym's 0.1)")
-      .range(0.0, 10.0);
-  if (task == CheetahTask::sparse) {
-    s.add_real("goal_x", 5.0, "the reward is 1 while the torso's x is strictly beyond this").range(0.0, 1000.0);
-    s.add_bool("symmetric", false, "reward |x| > goal_x (the EMI code's rule) instead of x > goal_x");
-  }
+  add_cheetah_task_params(s, task);
   s.add_string("model_dir", "", "folder holding half_cheetah.xml (empty: mujoco_models beside the plugin)");
   return s;
 }
 
 HalfCheetah::Config HalfCheetah::config_from(CheetahTask task, const Params& p) {
   Config c;
-  c.task = task;
-  c.max_episode_steps = static_cast<int>(p.get_int("max_episode_steps"));
-  c.reset_noise_scale = p.get_real("reset_noise_scale");
-  if (task == CheetahTask::sparse) {
-    c.goal_x = p.get_real("goal_x");
-    c.symmetric = p.get_bool("symmetric");
-  }
+  read_cheetah_task_params(task, p, c);
   c.model_dir = p.get_string("model_dir");
   return c;
 }

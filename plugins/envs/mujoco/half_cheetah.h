@@ -9,6 +9,7 @@
 #include <span>
 #include <string>
 
+#include "cheetah_task.h"
 #include "episode.h"
 #include "scene_renderer.h"
 #include "sim.h"
@@ -18,7 +19,6 @@
 
 namespace xplore::mujoco {
 
-enum class CheetahTask { run, sparse, local_max_escape };
 
 class HalfCheetah : public Env {
  public:
