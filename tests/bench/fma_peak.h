@@ -26,6 +26,7 @@ struct FmaPeak {
   double flops_per_s = 0;  // FLOP per CPU second on one thread
   int lanes = 1;           // floats per vector FMA
   const char* isa = "";    // "avx512", "avx2", "sse2" or "scalar"
+  long iterations = 0;     // fma_chains iterations of one ~50 ms run
 };
 
 namespace detail {
@@ -134,9 +135,27 @@ inline const FmaPeak& fma_peak() {
     p.flops_per_s = best;
     p.lanes = kLanes;
     p.isa = kIsa;
+    p.iterations = iterations;
     return p;
   }();
   return peak;
+}
+
+// The peak again, now: the best of three ~8 ms runs on this thread. This machine's clock
+// moves with its load (the peak measured here ranges over about 10%), so a benchmark's
+// fraction of the peak is taken against one measured right after its loop.
+inline double fma_peak_now() {
+  using namespace detail;
+  const long iterations = std::max(1L, fma_peak().iterations / 6);
+  volatile float sink = 0;
+  double best = 0;
+  for (int run = 0; run < 3; ++run) {
+    const double t0 = thread_cpu_seconds();
+    sink = sink + fma_chains(iterations, 1.0f + 1e-3f * static_cast<float>(run));
+    const double seconds = thread_cpu_seconds() - t0;
+    best = std::max(best, 2.0 * kChains * kLanes * static_cast<double>(iterations) / seconds);
+  }
+  return best;
 }
 
 // Adds the peak to the benchmark's context line (printed once before the table).
@@ -169,14 +188,15 @@ class CpuTimer {
 // Sets the counters FLOP (per iteration), GFLOP/s and peak for a benchmark whose every
 // iteration does `flops_per_iteration` FLOP on `threads` threads: the rate is per
 // `threads` CPU seconds of the loop (a worker that spins waiting for work counts as busy;
-// time spent descheduled does not), and peak is its fraction of `threads` times fma_peak()
-// (plain values, so the table shows no "/s" suffix).
+// time spent descheduled does not), and peak is its fraction of `threads` times
+// fma_peak_now(), measured as the loop ends (plain values, so the table shows no "/s"
+// suffix).
 inline void report_flops(benchmark::State& state, double flops_per_iteration, const CpuTimer& loop, int threads = 1) {
   const double seconds = loop.seconds() / threads;
   const double rate = seconds > 0 ? flops_per_iteration * static_cast<double>(state.iterations()) / seconds : 0.0;
   state.counters["FLOP"] = flops_per_iteration;
   state.counters["GFLOP/s"] = rate * 1e-9;
-  state.counters["peak"] = rate / (fma_peak().flops_per_s * threads);
+  state.counters["peak"] = rate / (fma_peak_now() * threads);
 }
 
 }  // namespace xplore::bench

@@ -90,13 +90,23 @@ struct Store {
   const float* keep;  // at the call's first row and column, rows ldc apart
 };
 
-// c[0..MR) x [0..16 NV) = [c +] panel (MR x kc) * b (kc x 16 NV at stride ldb)
+// Where a kernel call reads its MR rows of op(A) for k block [k0, k0 + kc): element (r, kk)
+// at p[kk * step + r] (k-major: a packed panel, step kMr, or a transposed A read in place,
+// step lda), or at p[r * step + kk] (row-major: an A read in place, step lda, full 12-row
+// blocks only). The same values in the same order either way, so the same sums.
+struct APanel {
+  const float* p;
+  Index step;
+  bool row_major;
+};
+
+// c[0..MR) x [0..16 NV) = [c +] op(A) rows (MR x kc) * b (kc x 16 NV at stride ldb)
 // [+ biases], ReLU, keep mask; only `rows` rows of c are written; kFull: all 16 NV columns
 // are there (else masks m[0..NV) say which). NV = 2 is the 12 x 32 tile; NV = 1 serves a
 // last panel of at most 16 columns without computing a wasted second half.
-template <int MR, int NV, bool kFull>
-void kernel(Index kc, const float* panel, const float* b, Index ldb, const __mmask16* m, float* c, Index ldc,
-            Index rows, const Store& store) {
+template <int MR, int NV, bool kFull, bool kRowMajor>
+void kernel(Index kc, const float* a, Index a_step, const float* b, Index ldb, const __mmask16* m, float* c,
+            Index ldc, Index rows, const Store& store) {
   auto load = [&](const float* p, int v) {
     return kFull ? _mm512_loadu_ps(p + v * kLanes) : _mm512_maskz_loadu_ps(m[v], p + v * kLanes);
   };
@@ -104,16 +114,20 @@ void kernel(Index kc, const float* panel, const float* b, Index ldb, const __mma
 #pragma GCC unroll 12
   for (int r = 0; r < MR; ++r)
     for (int v = 0; v < NV; ++v) acc[v][r] = _mm512_setzero_ps();
+  // row-major: rows 3q, 3q + 1, 3q + 2 at row[q] + 0, a_step, 2 a_step (few registers)
+  const float* row[MR / 3];
+  for (int q = 0; q < MR / 3; ++q) row[q] = a + (kRowMajor ? 3 * q * a_step : 0);
+#pragma GCC unroll 2
   for (Index kk = 0; kk < kc; ++kk) {
     __m512 bv[NV];
     for (int v = 0; v < NV; ++v) bv[v] = load(b, v);
 #pragma GCC unroll 12
     for (int r = 0; r < MR; ++r) {
-      const __m512 x = _mm512_set1_ps(panel[r]);
+      const __m512 x = _mm512_set1_ps(kRowMajor ? row[r / 3][kk + (r % 3) * a_step] : a[r]);
       for (int v = 0; v < NV; ++v) acc[v][r] = _mm512_fmadd_ps(x, bv[v], acc[v][r]);
     }
     b += ldb;
-    panel += kMr;
+    if (!kRowMajor) a += a_step;
   }
   const __m512 zero = _mm512_setzero_ps();
   __m512 cb[NV];
@@ -169,29 +183,29 @@ void kernel_one_row(Index kc, const float* panel, const PreparedB& b, Index k0, 
   }
 }
 
-// One block of up to 12 rows by one 32-column panel (at column j) for one k block; the
-// smallest kernel that covers the rows: 12, 8 or 4 (same sums, fewer wasted lanes)
+// One block of up to 12 rows by one 32-column panel (at column j) for one k block, with
 // the smallest kernel that covers the rows (12, 8 or 4) and the columns (32 or 16): the
 // same sums, fewer wasted lanes
 template <int NV, bool kFull>
-void tile_rows(Index kc, const float* panel, const float* bj, Index ldb, const __mmask16* m, float* c, Index ldc,
+void tile_rows(Index kc, const APanel& a, const float* bj, Index ldb, const __mmask16* m, float* c, Index ldc,
                Index rows, const Store& store) {
-  if (rows > 8) kernel<12, NV, kFull>(kc, panel, bj, ldb, m, c, ldc, rows, store);
-  else if (rows > 4) kernel<8, NV, kFull>(kc, panel, bj, ldb, m, c, ldc, rows, store);
-  else kernel<4, NV, kFull>(kc, panel, bj, ldb, m, c, ldc, rows, store);
+  if (a.row_major) kernel<12, NV, kFull, true>(kc, a.p, a.step, bj, ldb, m, c, ldc, rows, store);
+  else if (rows > 8) kernel<12, NV, kFull, false>(kc, a.p, a.step, bj, ldb, m, c, ldc, rows, store);
+  else if (rows > 4) kernel<8, NV, kFull, false>(kc, a.p, a.step, bj, ldb, m, c, ldc, rows, store);
+  else kernel<4, NV, kFull, false>(kc, a.p, a.step, bj, ldb, m, c, ldc, rows, store);
 }
 
-void tile(Index kc, const float* panel, const PreparedB& b, Index k0, Index j, float* c, Index ldc, Index rows,
+void tile(Index kc, const APanel& a, const PreparedB& b, Index k0, Index j, float* c, Index ldc, Index rows,
           Store store) {
   const float* bj = b.data + k0 * b.ld + j;
   if (store.col_bias) store.col_bias += j;
   if (store.keep) store.keep += j;
   const Index left = b.n - j;
   const __mmask16 m[2] = {lanes_mask(left), lanes_mask(std::max<Index>(0, left - kLanes))};
-  if (left >= kNr) tile_rows<2, true>(kc, panel, bj, b.ld, m, c + j, ldc, rows, store);
-  else if (left > kLanes) tile_rows<2, false>(kc, panel, bj, b.ld, m, c + j, ldc, rows, store);
-  else if (left == kLanes) tile_rows<1, true>(kc, panel, bj, b.ld, m, c + j, ldc, rows, store);
-  else tile_rows<1, false>(kc, panel, bj, b.ld, m, c + j, ldc, rows, store);
+  if (left >= kNr) tile_rows<2, true>(kc, a, bj, b.ld, m, c + j, ldc, rows, store);
+  else if (left > kLanes) tile_rows<2, false>(kc, a, bj, b.ld, m, c + j, ldc, rows, store);
+  else if (left == kLanes) tile_rows<1, true>(kc, a, bj, b.ld, m, c + j, ldc, rows, store);
+  else tile_rows<1, false>(kc, a, bj, b.ld, m, c + j, ldc, rows, store);
 }
 
 // Rows [i_begin, i_end) of c, every column, every k block, in 12-row blocks, kMc rows at
@@ -219,16 +233,20 @@ struct RowRanges {
 
   // rows [i_begin, i_end), at most kMc of them
   void rows(Index i_begin, Index i_end) const {
+    // an A given as it is is read in place, full 12-row blocks at least; a last block of
+    // fewer rows is packed (zero rows below it), as is every block of a one-row product
     static thread_local std::vector<float> own;
+    const Index tail = m == 1 ? 0 : m / kMr * kMr;
     for (Index k0 = 0; k0 < k; k0 += kKc) {
       const Index kc = std::min(kKc, k - k0);
-      if (!panels) {
-        grow(own, static_cast<std::size_t>(round_up(i_end - i_begin, kMr) * kc));
-        for (Index i0 = i_begin; i0 < i_end; i0 += kMr)
-          pack_a(a, lda, ta, i0, std::min(kMr, m - i0), k0, kc, own.data() + (i0 - i_begin) * kc);
+      if (!panels && i_end > tail) {
+        grow(own, static_cast<std::size_t>(kMr * kc));
+        pack_a(a, lda, ta, tail, m - tail, k0, kc, own.data());
       }
       auto panel_of = [&](Index i0) {
-        return panels ? panels + i0 * k + k0 * kMr : own.data() + (i0 - i_begin) * kc;
+        if (panels) return APanel{panels + i0 * k + k0 * kMr, kMr, false};
+        if (i0 >= tail) return APanel{own.data(), kMr, false};
+        return ta ? APanel{a + k0 * lda + i0, lda, false} : APanel{a + i0 * lda + k0, lda, true};
       };
       // biases once, on the first k block; ReLU and the mask once, on the last
       const bool first = k0 == 0, last = k0 + kc == k;
@@ -238,7 +256,7 @@ struct RowRanges {
                      last && epilogue.keep_positive ? epilogue.keep_positive + i0 * ldc : nullptr};
       };
       if (m == 1) {
-        kernel_one_row(kc, panel_of(0), *b, k0, c, store_of(0));
+        kernel_one_row(kc, panel_of(0).p, *b, k0, c, store_of(0));
         continue;
       }
       for (Index j = 0; j < b->n; j += kNr)

@@ -33,6 +33,9 @@ using ConstVectorMap = Eigen::Map<const Eigen::VectorXf>;
 // rows per pass of forward_grouped through the whole network: 256 rows of 256 floats keep
 // both chunk buffers in L2 (512 measured within noise of it, 1024 much slower)
 constexpr Index kGroupedChunk = 256;
+constexpr Index kLdPad = 16;
+// inputs narrower than this take the transposed weight-gradient product (a panel is 32 wide)
+constexpr Index kNarrowInput = 32;
 
 using detail::gemm_add;
 using detail::grow;
@@ -219,8 +222,7 @@ void Mlp::backward(const float* dy, float* dx) {
     const float* w = params_.data() + w_offset_[l];
 
     // dW += delta^T a; db += column sums of delta
-    gemm_add(out, in, rows, delta_.data(), out, true, a, in, false, grads_.data() + w_offset_[l],
-             in, gemm_ws_, threads_);
+    add_weight_gradient(l, a);
     float* db = grads_.data() + b_offset_[l];
     for (Index r = 0; r < rows; ++r) {
       const float* d = delta_.data() + r * out;
@@ -248,6 +250,24 @@ void Mlp::backward(const float* dy, float* dx) {
       gemm_add(rows, in, out, delta_.data(), out, false, w, in, false, dx, in, gemm_ws_, threads_);
     }
   }
+}
+
+void Mlp::add_weight_gradient(int l, const float* a) {
+  const Index rows = rows_, in = sizes_[l], out = sizes_[l + 1];
+  float* dw = grads_.data() + w_offset_[l];
+  if (in >= kNarrowInput || out <= in) {
+    gemm_add(out, in, rows, delta_.data(), out, true, a, in, false, dw, in, gemm_ws_, threads_);
+    return;
+  }
+  // a narrow input (the first layer's 23 of a critic) would fill a fraction of every
+  // 32-column panel of dW: dW^T = a^T delta fills whole panels with the same chains of
+  // products, added to dW after them rather than before (the same bits on zeroed grads)
+  grow(dw_t_, static_cast<std::size_t>(in) * out);
+  const detail::Epilogue e{.accumulate = false};
+  detail::gemm(in, a, in, true, detail::prepare_b(rows, out, delta_.data(), out, false, gemm_ws_), dw_t_.data(), out,
+               e, threads_);
+  for (Index o = 0; o < out; ++o)
+    for (Index i = 0; i < in; ++i) dw[o * in + i] += dw_t_[i * out + o];
 }
 
 void Mlp::zero_grad() { std::fill(grads_.begin(), grads_.end(), 0.0f); }
@@ -314,14 +334,17 @@ void Mlp::forward_chunk(ChunkScratch& s, const float* row_x, int row_dim, int ro
                         int gemm_threads) {
   const int layers = static_cast<int>(sizes_.size()) - 1;
   const int widest = *std::max_element(sizes_.begin() + 1, sizes_.end());
-  grow(s.rows_t, static_cast<std::size_t>(row_dim) * n);
-  grow(s.a, static_cast<std::size_t>(widest) * n);
-  grow(s.b, static_cast<std::size_t>(widest) * n);
+  // feature rows kLdPad floats longer than the chunk: a power-of-two stride would put a
+  // product's B panel (32 columns of every k) in a few L1 sets, which then miss
+  const Index ld = n + kLdPad;
+  grow(s.rows_t, static_cast<std::size_t>(row_dim) * ld);
+  grow(s.a, static_cast<std::size_t>(widest) * ld);
+  grow(s.b, static_cast<std::size_t>(widest) * ld);
 
   // the chunk's row inputs, one feature per row
   const float* x = row_x + first * row_dim;
   for (Index r = 0; r < n; ++r)
-    for (int j = 0; j < row_dim; ++j) s.rows_t[j * n + r] = x[r * row_dim + j];
+    for (int j = 0; j < row_dim; ++j) s.rows_t[j * ld + r] = x[r * row_dim + j];
 
   // first layer: y^T = group_pre[group]^T + W0[:, group_dim:] x^T, feature by feature
   const Index h = sizes_[1];
@@ -330,7 +353,7 @@ void Mlp::forward_chunk(ChunkScratch& s, const float* row_x, int row_dim, int ro
     const Index group = (first + r0) / rows_per_group;
     const Index r1 = std::min(n, (group + 1) * rows_per_group - first);
     const float* pre = group_pre_.data() + group * h;
-    for (Index o = 0; o < h; ++o) std::fill(y + o * n + r0, y + o * n + r1, pre[o]);
+    for (Index o = 0; o < h; ++o) std::fill(y + o * ld + r0, y + o * ld + r1, pre[o]);
     r0 = r1;
   }
   auto panels = [&](int l) {
@@ -343,8 +366,8 @@ void Mlp::forward_chunk(ChunkScratch& s, const float* row_x, int row_dim, int ro
     const float* in_t = l == 0 ? s.rows_t.data() : (out == s.a.data() ? s.b.data() : s.a.data());
     detail::Epilogue fused = e;
     fused.relu = act == Activation::relu;
-    detail::gemm(panels(l), detail::PreparedB{in_t, n, false, k, n}, out, n, fused, gemm_threads);
-    if (act != Activation::relu) apply_activation(act, {out, static_cast<std::size_t>(sizes_[l + 1] * n)});
+    detail::gemm(panels(l), detail::PreparedB{in_t, ld, false, k, n}, out, ld, fused, gemm_threads);
+    if (act != Activation::relu) for (Index o = 0; o < sizes_[l + 1]; ++o) apply_activation(act, {out + o * ld, static_cast<std::size_t>(n)});
   };
   activate(0, y, detail::Epilogue{.accumulate = true});
 
@@ -358,7 +381,7 @@ void Mlp::forward_chunk(ChunkScratch& s, const float* row_x, int row_dim, int ro
   const Index out_dim = sizes_.back();
   float* out_rows = infer_out_.data() + first * out_dim;
   for (Index o = 0; o < out_dim; ++o)
-    for (Index r = 0; r < n; ++r) out_rows[r * out_dim + o] = y[o * n + r];
+    for (Index r = 0; r < n; ++r) out_rows[r * out_dim + o] = y[o * ld + r];
 }
 
 void Mlp::copy_from(const Mlp& src) {

@@ -49,6 +49,42 @@ void check_sizes(const char* who, std::size_t state, std::size_t params, std::si
                                 " and " + std::to_string(grads));
 }
 
+#if defined(__AVX512F__)
+// One Adam step's constants and buffers
+struct AdamStep {
+  float b1, b2, step_size, sqrt_correction2, eps;
+  float* params;
+  const float* grads;
+  float* m;
+  float* v;
+};
+
+// Parameters [begin, end) of one step, 16 at a time, the tail under a mask: every element
+// takes the same instructions
+void adam_range(const AdamStep& job, std::size_t begin, std::size_t end) {
+  const __m512 vb1 = _mm512_set1_ps(job.b1), vb2 = _mm512_set1_ps(job.b2), va1 = _mm512_set1_ps(1.0f - job.b1),
+               va2 = _mm512_set1_ps(1.0f - job.b2), vstep = _mm512_set1_ps(job.step_size),
+               vc2 = _mm512_set1_ps(job.sqrt_correction2), veps = _mm512_set1_ps(job.eps);
+  float* __restrict params = job.params;
+  const float* __restrict grads = job.grads;
+  float* __restrict ms = job.m;
+  float* __restrict vs = job.v;
+  for (std::size_t i = begin; i < end; i += 16) {
+    const __mmask16 k = end - i >= 16 ? __mmask16(0xffff) : __mmask16((1u << (end - i)) - 1u);
+    const __m512 g = _mm512_maskz_loadu_ps(k, grads + i);
+    const __m512 m = _mm512_add_ps(_mm512_mul_ps(vb1, _mm512_maskz_loadu_ps(k, ms + i)), _mm512_mul_ps(va1, g));
+    const __m512 v =
+        _mm512_add_ps(_mm512_mul_ps(vb2, _mm512_maskz_loadu_ps(k, vs + i)), _mm512_mul_ps(va2, _mm512_mul_ps(g, g)));
+    const __m512 denom = _mm512_add_ps(_mm512_div_ps(_mm512_sqrt_ps(v), vc2), veps);
+    const __m512 p =
+        _mm512_sub_ps(_mm512_maskz_loadu_ps(k, params + i), _mm512_div_ps(_mm512_mul_ps(vstep, m), denom));
+    _mm512_mask_storeu_ps(ms + i, k, m);
+    _mm512_mask_storeu_ps(vs + i, k, v);
+    _mm512_mask_storeu_ps(params + i, k, p);
+  }
+}
+#endif
+
 }  // namespace
 
 Adam::Adam(std::size_t num_params, AdamConfig config)
@@ -66,29 +102,16 @@ void Adam::step(std::span<float> params, std::span<const float> grads) {
 
   const float b1 = config_.beta1, b2 = config_.beta2, eps = config_.eps;
 #if defined(__AVX512F__)
-  // 16 at a time, the tail under a mask: every element takes the same instructions
-  const __m512 vb1 = _mm512_set1_ps(b1), vb2 = _mm512_set1_ps(b2), va1 = _mm512_set1_ps(1.0f - b1),
-               va2 = _mm512_set1_ps(1.0f - b2), vstep = _mm512_set1_ps(step_size),
-               vc2 = _mm512_set1_ps(sqrt_correction2), veps = _mm512_set1_ps(eps);
+  // parts of 4096 parameters (a multiple of 16), shared among the threads; each part runs
+  // in a function of its own over restrict pointers and values, so the loop keeps its
+  // constants in registers (a closure over references reloaded them all every 16 values,
+  // which made the step 2.5x slower)
+  const AdamStep job{b1, b2, step_size, sqrt_correction2, eps, params.data(), grads.data(), m_.data(), v_.data()};
   const std::size_t n = m_.size();
-  // parts of 4096 parameters (a multiple of 16), shared among the threads
   constexpr std::size_t kPart = 4096;
   auto part = [&](int index, int) {
-    const std::size_t begin = static_cast<std::size_t>(index) * kPart, end = std::min(n, begin + kPart);
-    for (std::size_t i = begin; i < end; i += 16) {
-      const __mmask16 k = end - i >= 16 ? __mmask16(0xffff) : __mmask16((1u << (end - i)) - 1u);
-      const __m512 g = _mm512_maskz_loadu_ps(k, grads.data() + i);
-      const __m512 m =
-          _mm512_add_ps(_mm512_mul_ps(vb1, _mm512_maskz_loadu_ps(k, m_.data() + i)), _mm512_mul_ps(va1, g));
-      const __m512 v = _mm512_add_ps(_mm512_mul_ps(vb2, _mm512_maskz_loadu_ps(k, v_.data() + i)),
-                                     _mm512_mul_ps(va2, _mm512_mul_ps(g, g)));
-      const __m512 denom = _mm512_add_ps(_mm512_div_ps(_mm512_sqrt_ps(v), vc2), veps);
-      const __m512 p = _mm512_sub_ps(_mm512_maskz_loadu_ps(k, params.data() + i),
-                                     _mm512_div_ps(_mm512_mul_ps(vstep, m), denom));
-      _mm512_mask_storeu_ps(m_.data() + i, k, m);
-      _mm512_mask_storeu_ps(v_.data() + i, k, v);
-      _mm512_mask_storeu_ps(params.data() + i, k, p);
-    }
+    const std::size_t begin = static_cast<std::size_t>(index) * kPart;
+    adam_range(job, begin, std::min(n, begin + kPart));
   };
   detail::parallel_for(n >= 4 * kPart ? threads_ : 1, static_cast<int>((n + kPart - 1) / kPart), part);
 #else

@@ -109,11 +109,14 @@ class Mlp {
   int rows_ = -1;                          // rows of the last forward; -1 before any
   std::vector<std::vector<float>> acts_;   // acts_[0] = input copy, acts_[l+1] = layer l out
   std::vector<float> delta_, delta_next_;  // backward scratch
+  std::vector<float> dw_t_;                // backward: a narrow layer's dW^T
   // forward_grouped's scratch of one thread: a chunk's inputs and layer outputs, one
   // feature per row (features x chunk rows)
   struct ChunkScratch {
     std::vector<float> rows_t, a, b;
   };
+  // grads of layer l's weights += delta_^T a (a: the layer's input, rows_ rows)
+  void add_weight_gradient(int l, const float* a);
   void forward_chunk(ChunkScratch& s, const float* row_x, int row_dim, int rows_per_group, std::ptrdiff_t first,
                      std::ptrdiff_t n, int gemm_threads);
 
