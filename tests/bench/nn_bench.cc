@@ -140,6 +140,7 @@ void run_cem(benchmark::State& state, int groups) {
   Mlp net = make_critic(1, threads_of(state));
   const auto obs = random_values(static_cast<std::size_t>(groups) * kObs, 2);
   xplore::nn::Cem cem(kAct, {.samples = kSamples, .elites = kElites, .iterations = kIterations});
+  cem.set_threads(threads_of(state));
   const xplore::nn::CemScoreFn score = [&](const float* candidates, int rows, float* scores) {
     const auto q = net.forward_grouped(obs.data(), rows / kSamples, kObs, candidates, kSamples);
     std::copy(q.begin(), q.begin() + rows, scores);

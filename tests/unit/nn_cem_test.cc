@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <vector>
 
 #include "xplore/nn/cem.h"
@@ -103,6 +104,27 @@ TEST(Cem, DeterministicForASeed) {
   rng = Rng(4);
   cem.maximize(kGroups, rng, quadratic(targets, config.samples), out.data());
   EXPECT_EQ(out, solve(4));
+}
+
+// groups are shared among threads in parts of 16: 37 groups make three parts, the last
+// one short, and every answer and the generator's state after the call are the same bits
+TEST(Cem, SameAnswersAtAnyThreadCount) {
+  constexpr int kGroups = 37;
+  const CemConfig config{64, 6, 3, 1.0f};
+  const std::vector<float> targets = make_targets(kGroups, 11);
+  auto solve = [&](int threads) {
+    Cem cem(kDim, config);
+    cem.set_threads(threads);
+    std::vector<float> out(kGroups * kDim);
+    Rng rng(6);
+    cem.maximize(kGroups, rng, quadratic(targets, config.samples), out.data());
+    out.push_back(rng.uniform(0.0f, 1.0f));
+    return out;
+  };
+  const std::vector<float> one = solve(1);
+  EXPECT_EQ(solve(2), one);
+  EXPECT_EQ(solve(3), one);
+  EXPECT_THROW(Cem(kDim, config).set_threads(0), std::invalid_argument);
 }
 
 TEST(Cem, ScoresOncePerIterationAndAnswersWithTheBestSeen) {

@@ -1,6 +1,8 @@
 // td3_cem-v1: the learner (critic and actor steps, CEM policy, TD targets, checkpoints).
 #include "td3_cem.h"
 
+#include "xplore/nn/parallel.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -130,8 +132,10 @@ Td3Cem::Td3Cem(const Config& config, const LearnerContext& ctx) : config_(config
     target_critics_[i].copy_from(critics_[i]);
     critic_opts_[i] = nn::Adam(critics_[i].num_params(), critic_adam);
   }
-  // every network's matrix products share the run's thread budget
+  // every network's matrix products share the run's thread budget; the twin critics'
+  // independent steps also run side by side on it
   const int threads = std::max(1, ctx.threads);
+  threads_ = threads;
   for (int i = 0; i < 2; ++i) {
     critics_[i].set_threads(threads);
     target_critics_[i].set_threads(threads);
@@ -153,6 +157,7 @@ Td3Cem::Td3Cem(const Config& config, const LearnerContext& ctx) : config_(config
   cem_ = nn::Cem(act_dim_, nn::CemConfig{.samples = config_.cem_samples,
                                           .elites = config_.cem_elites,
                                           .iterations = config_.cem_iterations});
+  cem_.set_threads(threads_);
   act_cem_rng_ = ctx.rng.derive("act_cem");
   target_cem_rng_ = ctx.rng.derive("target_cem");
   td_cem_rng_ = ctx.rng.derive("td_cem");
@@ -229,7 +234,7 @@ void Td3Cem::reserve_rows(int rows) {
   batch_act_.resize(n * act_dim_);
   da_.resize(n * act_dim_);
   y_.resize(n);
-  dy_.resize(n);
+  for (auto& dy : dy_) dy.resize(n);
 }
 
 void Td3Cem::pack_inputs(const float* obs, const float* action, int rows, float* out) const {
@@ -278,8 +283,10 @@ void Td3Cem::compute_targets(const Batch& batch, bool smooth, Rng& cem_rng) {
 
   // clipped double Q at the next actions
   pack_inputs(batch.next_obs_data(), next_act_.data(), rows, target_in_.data());
-  const auto q1 = target_critics_[0].forward(target_in_.data(), rows);
-  const auto q2 = target_critics_[1].forward(target_in_.data(), rows);
+  std::span<const float> q[2];
+  auto target_q = [&](int i, int) { q[i] = target_critics_[i].forward(target_in_.data(), rows); };
+  nn::parallel_for(threads_, 2, target_q);
+  const auto q1 = q[0], q2 = q[1];
   const auto reward = batch.reward();
   const auto terminated = batch.terminated();
   for (int r = 0; r < rows; ++r)
@@ -288,8 +295,9 @@ void Td3Cem::compute_targets(const Batch& batch, bool smooth, Rng& cem_rng) {
 
 // ---- training -----------------------------------------------------------------------
 
-float Td3Cem::critic_step(int i, int rows) {
+Td3Cem::CriticStep Td3Cem::critic_step(int i, int rows) {
   nn::Mlp& net = critics_[i];
+  std::vector<float>& dy = dy_[i];
   net.zero_grad();
   const auto q = net.forward(critic_in_.data(), rows);
   // mean squared error and its gradient
@@ -299,12 +307,11 @@ float Td3Cem::critic_step(int i, int rows) {
     const float d = q[r] - y_[r];
     loss += static_cast<double>(d) * d;
     q_sum += q[r];
-    dy_[r] = scale * d;
+    dy[r] = scale * d;
   }
-  net.backward(dy_.data());
+  net.backward(dy.data());
   critic_opts_[i].step(net.params(), net.grads());
-  if (i == 0) q_mean_.add(q_sum / rows);
-  return static_cast<float>(loss / rows);
+  return {static_cast<float>(loss / rows), q_sum / rows};
 }
 
 float Td3Cem::actor_step(const float* obs, int rows) {
@@ -316,10 +323,11 @@ float Td3Cem::actor_step(const float* obs, int rows) {
   const auto q = q1.forward(critic_in_.data(), rows);
   double q_sum = 0;
   for (int r = 0; r < rows; ++r) q_sum += q[r];
-  std::fill(dy_.begin(), dy_.begin() + rows, -1.0f / static_cast<float>(rows));
+  std::vector<float>& dy = dy_[0];
+  std::fill(dy.begin(), dy.begin() + rows, -1.0f / static_cast<float>(rows));
 
   // dL/da through the critic (its own gradients are discarded), then through the actor
-  q1.backward(dy_.data(), dx_.data());
+  q1.backward(dy.data(), dx_.data());
   q1.zero_grad();
   const int in = obs_dim_ + act_dim_;
   for (int r = 0; r < rows; ++r)
@@ -339,8 +347,11 @@ void Td3Cem::update(const Batch& batch) {
   // targets first (they read only target networks), then both critics on [s, a]
   compute_targets(batch, /*smooth=*/true, target_cem_rng_);
   pack_batch_inputs(batch);
-  const float loss = 0.5f * (critic_step(0, rows) + critic_step(1, rows));
-  critic_loss_.add(loss);
+  CriticStep steps[2];
+  auto step = [&](int i, int) { steps[i] = critic_step(i, rows); };
+  nn::parallel_for(threads_, 2, step);
+  critic_loss_.add(0.5f * (steps[0].loss + steps[1].loss));
+  q_mean_.add(steps[0].q_mean);
   ++updates_;
 
   // delayed: the actor step and the soft target updates
@@ -349,7 +360,8 @@ void Td3Cem::update(const Batch& batch) {
       actor_loss_.add(actor_step(batch.obs_data(), rows));
       target_actor_.soft_update_from(actor_, config_.tau);
     }
-    for (int i = 0; i < 2; ++i) target_critics_[i].soft_update_from(critics_[i], config_.tau);
+    auto soft_update = [&](int i, int) { target_critics_[i].soft_update_from(critics_[i], config_.tau); };
+    nn::parallel_for(threads_, 2, soft_update);
   }
 }
 

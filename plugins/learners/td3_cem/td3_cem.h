@@ -107,7 +107,12 @@ class Td3Cem final : public Learner {
   void next_actions(const float* next_obs, int rows, Rng& cem_rng, float* out);
   // y = r + gamma (1 - terminated) min(Q1', Q2') at the target policy's next actions.
   void compute_targets(const Batch& batch, bool smooth, Rng& cem_rng);
-  float critic_step(int i, int rows);
+  // one critic's training step on critic_in_ against y_ (the two may run side by side)
+  struct CriticStep {
+    float loss;
+    double q_mean;
+  };
+  CriticStep critic_step(int i, int rows);
   float actor_step(const float* obs, int rows);
 
   Config config_;
@@ -136,7 +141,8 @@ class Td3Cem final : public Learner {
   std::vector<float> next_act_;    // rows x act, normalised
   std::vector<float> batch_act_;   // rows x act, the batch's actions normalised
   std::vector<float> y_;           // rows
-  std::vector<float> dy_;          // rows
+  std::vector<float> dy_[2];       // rows, one per critic
+  int threads_ = 1;                // the run's thread budget
   std::vector<float> dx_;          // rows x (obs + act)
   std::vector<float> da_;          // rows x act
   std::vector<float> act_norm_;    // one action, normalised

@@ -1,6 +1,8 @@
 // The cross-entropy method over tanh-squashed Gaussians, many problems per call.
 #include "xplore/nn/cem.h"
 
+#include "xplore/nn/parallel.h"
+
 // GCC 12 warns about _mm512_undefined_ps inside its own AVX-512 headers (a false positive),
 // and Eigen 3.4 has unused variables when it is not included as a system header
 #pragma GCC diagnostic push
@@ -17,6 +19,7 @@
 #include <numeric>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace xplore::nn {
 namespace {
@@ -32,36 +35,39 @@ void grow(std::vector<T>& v, std::size_t n) {
 constexpr std::size_t kBlock = 64;
 using Block = Eigen::Array<float, kBlock, 1>;
 
-// fills z[0, n) with standard normals: one 64-bit draw gives two 24-bit uniforms, and
-// Box-Muller turns each pair into a cosine and a sine normal; `scratch` holds 2 ceil(n/2)
-void fill_normals(Rng& rng, float* z, std::size_t n, std::vector<float>& scratch) {
-  if (n == 0) return;
+// groups per part of the work between scoring calls (1024 candidates of 64 samples)
+constexpr std::size_t kGroupsPerPart = 16;
+
+// The uniforms of n standard normals, drawn in order: one 64-bit draw gives two 24-bit
+// uniforms, u1[i] in (0, 1] and u2[i] in [0, 1), for each of the ceil(n/2) pairs
+void draw_uniforms(Rng& rng, std::size_t n, float* u1, float* u2) {
   const std::size_t pairs = (n + 1) / 2;
-  grow(scratch, 2 * pairs);
-  float* u1 = scratch.data();
-  float* u2 = scratch.data() + pairs;
   for (std::size_t i = 0; i < pairs; ++i) {
     const std::uint64_t bits = rng.next_u64();
     u1[i] = static_cast<float>((bits >> 40) + 1) * 0x1.0p-24f;          // (0, 1]
     u2[i] = static_cast<float>((bits >> 16) & 0xFFFFFFu) * 0x1.0p-24f;  // [0, 1)
   }
-  // cosines go to z[0, pairs), sines to z[pairs, n)
+}
+
+// Box-Muller on the pairs of block `block` (kBlock pairs) of n normals: cosines go to
+// z[0, pairs), sines to z[pairs, n); blocks are independent
+void box_muller_block(const float* u1, const float* u2, std::size_t n, std::size_t block, float* z) {
+  const std::size_t pairs = (n + 1) / 2;
+  const std::size_t i = block * kBlock;
+  const std::size_t len = std::min(kBlock, pairs - i);
   Block a, b, radius, angle, out;
-  for (std::size_t i = 0; i < pairs; i += kBlock) {
-    const std::size_t len = std::min(kBlock, pairs - i);
-    a.setOnes();
-    b.setZero();
-    std::memcpy(a.data(), u1 + i, len * sizeof(float));
-    std::memcpy(b.data(), u2 + i, len * sizeof(float));
-    radius = (-2.0f * a.log()).sqrt();
-    angle = 6.2831853071795864f * b;
-    out = radius * angle.cos();
-    std::memcpy(z + i, out.data(), len * sizeof(float));
-    const std::size_t sines = std::min(len, n - pairs - std::min(n - pairs, i));
-    if (sines) {
-      out = radius * angle.sin();
-      std::memcpy(z + pairs + i, out.data(), sines * sizeof(float));
-    }
+  a.setOnes();
+  b.setZero();
+  std::memcpy(a.data(), u1 + i, len * sizeof(float));
+  std::memcpy(b.data(), u2 + i, len * sizeof(float));
+  radius = (-2.0f * a.log()).sqrt();
+  angle = 6.2831853071795864f * b;
+  out = radius * angle.cos();
+  std::memcpy(z + i, out.data(), len * sizeof(float));
+  const std::size_t sines = std::min(len, n - pairs - std::min(n - pairs, i));
+  if (sines) {
+    out = radius * angle.sin();
+    std::memcpy(z + pairs + i, out.data(), sines * sizeof(float));
   }
 }
 
@@ -94,14 +100,20 @@ Cem::Cem(int action_dim, CemConfig config) : action_dim_(action_dim), config_(co
     throw std::invalid_argument("Cem: init_std must be positive and min_std non-negative");
 }
 
+void Cem::set_threads(int threads) {
+  if (threads < 1)
+    throw std::invalid_argument("Cem::set_threads: expected at least 1 thread, got " + std::to_string(threads));
+  threads_ = threads;
+}
+
 void Cem::maximize(int groups, Rng& rng, const CemScoreFn& score, float* out) {
   if (groups < 0) throw std::invalid_argument("Cem::maximize: negative group count");
   if (groups == 0) return;
   const std::size_t dim = static_cast<std::size_t>(action_dim_);
   const std::size_t samples = static_cast<std::size_t>(config_.samples);
-  const std::size_t elites = static_cast<std::size_t>(config_.elites);
   const std::size_t rows = static_cast<std::size_t>(groups) * samples;
   const std::size_t values = rows * dim;
+  const std::size_t pairs = (values + 1) / 2;
 
   grow(mean_, groups * dim);
   grow(std_, groups * dim);
@@ -109,60 +121,92 @@ void Cem::maximize(int groups, Rng& rng, const CemScoreFn& score, float* out) {
   grow(cand_, values);
   grow(scores_, rows);
   grow(best_score_, static_cast<std::size_t>(groups));
-  grow(order_, samples);
+  grow(noise_, 2 * pairs);
+  if (orders_.size() < static_cast<std::size_t>(threads_)) orders_.resize(static_cast<std::size_t>(threads_));
+  for (auto& order : orders_) grow(order, samples);
   std::fill_n(mean_.begin(), groups * dim, 0.0f);
   std::fill_n(std_.begin(), groups * dim, config_.init_std);
 
+  // The work between the scoring calls is shared among the threads, groups (and noise
+  // blocks) apart: the uniforms are drawn in order on the calling thread, and every other
+  // value is a function of its own inputs, so results never depend on the thread count.
+  const int group_parts = static_cast<int>((static_cast<std::size_t>(groups) + kGroupsPerPart - 1) / kGroupsPerPart);
+  const int threads = group_parts > 1 ? threads_ : 1;
+  auto groups_of = [&](int part) {
+    const std::size_t g0 = static_cast<std::size_t>(part) * kGroupsPerPart;
+    return std::pair{g0, std::min<std::size_t>(static_cast<std::size_t>(groups), g0 + kGroupsPerPart)};
+  };
   for (int it = 0; it < config_.iterations; ++it) {
+    const bool last = it + 1 == config_.iterations;
+
     // sample pre-squash values around each group's Gaussian, squash into [-1, 1]
-    fill_normals(rng, raw_.data(), values, noise_);
-    for (std::size_t g = 0; g < static_cast<std::size_t>(groups); ++g) {
-      const float* mean = mean_.data() + g * dim;
-      const float* stddev = std_.data() + g * dim;
-      for (std::size_t s = 0; s < samples; ++s) {
-        float* x = raw_.data() + (g * samples + s) * dim;
-        for (std::size_t d = 0; d < dim; ++d) x[d] = mean[d] + stddev[d] * x[d];
+    const float* u1 = noise_.data();
+    const float* u2 = noise_.data() + pairs;
+    draw_uniforms(rng, values, noise_.data(), noise_.data() + pairs);
+    auto normals = [&](int block, int) { box_muller_block(u1, u2, values, static_cast<std::size_t>(block), raw_.data()); };
+    parallel_for(threads, static_cast<int>((pairs + kBlock - 1) / kBlock), normals);
+    auto sample = [&](int part, int) {
+      const auto [g0, g1] = groups_of(part);
+      for (std::size_t g = g0; g < g1; ++g) {
+        const float* mean = mean_.data() + g * dim;
+        const float* stddev = std_.data() + g * dim;
+        for (std::size_t s = 0; s < samples; ++s) {
+          float* x = raw_.data() + (g * samples + s) * dim;
+          for (std::size_t d = 0; d < dim; ++d) x[d] = mean[d] + stddev[d] * x[d];
+        }
       }
-    }
-    std::memcpy(cand_.data(), raw_.data(), values * sizeof(float));
-    tanh_in_place(cand_.data(), values);
+      const std::size_t v0 = g0 * samples * dim, v1 = g1 * samples * dim;
+      std::memcpy(cand_.data() + v0, raw_.data() + v0, (v1 - v0) * sizeof(float));
+      tanh_in_place(cand_.data() + v0, v1 - v0);
+    };
+    parallel_for(threads, group_parts, sample);
 
     // one scoring call for every group's candidates
     score(cand_.data(), static_cast<int>(rows), scores_.data());
-    for (std::size_t i = 0; i < rows; ++i)
-      if (std::isnan(scores_[i])) scores_[i] = -std::numeric_limits<float>::infinity();
 
-    for (std::size_t g = 0; g < static_cast<std::size_t>(groups); ++g) {
-      // elites: the best `elites` samples of this group, ties to the lower index
-      const float* s = scores_.data() + g * samples;
-      std::iota(order_.begin(), order_.begin() + samples, 0);
-      std::partial_sort(order_.begin(), order_.begin() + elites, order_.begin() + samples,
-                        [s](int a, int b) { return s[a] > s[b] || (s[a] == s[b] && a < b); });
+    auto select = [&](int part, int worker) {
+      const auto [g0, g1] = groups_of(part);
+      for (std::size_t g = g0; g < g1; ++g) select_elites(g, it, last, orders_[static_cast<std::size_t>(worker)], out);
+    };
+    parallel_for(threads, group_parts, select);
+  }
+}
 
-      // the best candidate over all iterations is the answer
-      const int top = order_[0];
-      if (it == 0 || s[top] > best_score_[g]) {
-        best_score_[g] = s[top];
-        std::memcpy(out + g * dim, cand_.data() + (g * samples + top) * dim, dim * sizeof(float));
-      }
+void Cem::select_elites(std::size_t g, int it, bool last, std::vector<int>& order, float* out) {
+  const std::size_t dim = static_cast<std::size_t>(action_dim_);
+  const std::size_t samples = static_cast<std::size_t>(config_.samples);
+  const std::size_t elites = static_cast<std::size_t>(config_.elites);
+  float* s = scores_.data() + g * samples;
+  for (std::size_t i = 0; i < samples; ++i)
+    if (std::isnan(s[i])) s[i] = -std::numeric_limits<float>::infinity();
 
-      // refit the Gaussian to the elites' pre-squash values (not needed after the last)
-      if (it + 1 == config_.iterations) continue;
-      float* mean = mean_.data() + g * dim;
-      float* stddev = std_.data() + g * dim;
-      for (std::size_t d = 0; d < dim; ++d) {
-        float sum = 0.0f;
-        for (std::size_t e = 0; e < elites; ++e) sum += raw_[(g * samples + order_[e]) * dim + d];
-        const float m = sum / static_cast<float>(elites);
-        float sq = 0.0f;
-        for (std::size_t e = 0; e < elites; ++e) {
-          const float diff = raw_[(g * samples + order_[e]) * dim + d] - m;
-          sq += diff * diff;
-        }
-        mean[d] = m;
-        stddev[d] = std::max(std::sqrt(sq / static_cast<float>(elites)), config_.min_std);
-      }
+  // elites: the best `elites` samples of this group, ties to the lower index
+  std::iota(order.begin(), order.begin() + samples, 0);
+  std::partial_sort(order.begin(), order.begin() + elites, order.begin() + samples,
+                    [s](int a, int b) { return s[a] > s[b] || (s[a] == s[b] && a < b); });
+
+  // the best candidate over all iterations is the answer
+  const int top = order[0];
+  if (it == 0 || s[top] > best_score_[g]) {
+    best_score_[g] = s[top];
+    std::memcpy(out + g * dim, cand_.data() + (g * samples + top) * dim, dim * sizeof(float));
+  }
+
+  // refit the Gaussian to the elites' pre-squash values (not needed after the last)
+  if (last) return;
+  float* mean = mean_.data() + g * dim;
+  float* stddev = std_.data() + g * dim;
+  for (std::size_t d = 0; d < dim; ++d) {
+    float sum = 0.0f;
+    for (std::size_t e = 0; e < elites; ++e) sum += raw_[(g * samples + order[e]) * dim + d];
+    const float m = sum / static_cast<float>(elites);
+    float sq = 0.0f;
+    for (std::size_t e = 0; e < elites; ++e) {
+      const float diff = raw_[(g * samples + order[e]) * dim + d] - m;
+      sq += diff * diff;
     }
+    mean[d] = m;
+    stddev[d] = std::max(std::sqrt(sq / static_cast<float>(elites)), config_.min_std);
   }
 }
 

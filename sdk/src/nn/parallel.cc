@@ -16,7 +16,7 @@
 #include <immintrin.h>
 #endif
 
-namespace xplore::nn::detail {
+namespace xplore::nn {
 namespace {
 
 inline void cpu_relax() {
@@ -150,4 +150,4 @@ void parallel_for(int threads, int parts, PartFn run, void* context) {
   pool.run(threads, parts, run, context);
 }
 
-}  // namespace xplore::nn::detail
+}  // namespace xplore::nn

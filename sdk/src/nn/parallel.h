@@ -1,30 +1,13 @@
-// The SDK's compute threads (internal to libxplore_sdk): one process-wide pool that runs
-// the parts of a job on the calling thread and up to threads - 1 workers. Parts are
-// independent and each writes its own outputs, so results never depend on which thread ran
-// which part. A warm pool allocates nothing per job.
+// The SDK's compute threads inside libxplore_sdk: the public pool of xplore/nn/parallel.h,
+// under the name the layers use.
 #pragma once
+
+#include "xplore/nn/parallel.h"
 
 namespace xplore::nn::detail {
 
-// The job: run(context, part, worker) for every part in [0, parts); worker is in
-// [0, threads) and no two parts run at once on the same worker, so per-worker scratch
-// needs no lock.
-using PartFn = void (*)(void* context, int part, int worker);
-
-// Runs every part on up to `threads` threads (the caller included) and returns when all
-// are done. threads <= 1 or parts <= 1 runs them on the caller, in order, and so does a
-// job started from inside a part (worker 0 then). Jobs from several calling threads take
-// turns. An exception from a part is rethrown here (the
-// first one; the other parts still run).
-void parallel_for(int threads, int parts, PartFn run, void* context);
-
-// The same for a callable f(part, worker), without a heap allocation.
-template <typename F>
-void parallel_for(int threads, int parts, F& f) {
-  parallel_for(threads, parts, [](void* c, int part, int worker) { (*static_cast<F*>(c))(part, worker); }, &f);
-}
-
-// Workers the pool keeps (at most 63); the pool grows to threads - 1 on first use.
-constexpr int kMaxThreads = 64;
+using xplore::nn::kMaxThreads;
+using xplore::nn::parallel_for;
+using xplore::nn::PartFn;
 
 }  // namespace xplore::nn::detail

@@ -36,6 +36,11 @@ class Cem {
   // Writes groups x action_dim best actions into `out`.
   void maximize(int groups, Rng& rng, const CemScoreFn& score, float* out);
 
+  // Threads that share the sampling, sorting and refits of a call (1, the default: the
+  // caller alone); results are the same at any thread count. The scoring function
+  // brings its own threads.
+  void set_threads(int threads);
+
   int action_dim() const { return action_dim_; }
   const CemConfig& config() const { return config_; }
 
@@ -44,7 +49,12 @@ class Cem {
   CemConfig config_;
   std::vector<float> mean_, std_, raw_, cand_, scores_, best_score_;
   std::vector<float> noise_;  // uniforms for Box-Muller
-  std::vector<int> order_;
+  std::vector<std::vector<int>> orders_;  // per thread: a group's samples by score
+  int threads_ = 1;
+
+  // the elites of group g after iteration `it`: the best so far into out, and the
+  // Gaussian refitted unless it is the last iteration
+  void select_elites(std::size_t g, int it, bool last, std::vector<int>& order, float* out);
 };
 
 }  // namespace xplore::nn
