@@ -149,7 +149,6 @@ void run_cem(benchmark::State& state, int groups) {
   Rng rng(4);
   const CpuTimer loop = process_timer();
   for (auto _ : state) {
-    const Mlp::FrozenWeights frozen(net);  // as the learner does around each maximisation
     cem.maximize(groups, rng, score, best.data());
     benchmark::DoNotOptimize(best.data());
   }

@@ -237,31 +237,27 @@ TEST(Mlp, ForwardGroupedEqualsForwardOnConcatenatedInputs) {
   check_grouped({4, 3}, Activation::relu, Activation::identity, 1, 3, 150);
 }
 
-TEST(Mlp, FrozenWeightsReuseOnePackingAndLetGoAfterwards) {
-  Mlp net({23, 64, 64, 1}, Activation::relu);
-  Rng rng(12);
-  net.init(rng);
-  const std::vector<float> states = random_vector(4 * 17, rng), actions = random_vector(4 * 32 * 6, rng);
-  auto scores = [&] {
-    const auto q = net.forward_grouped(states.data(), 4, 17, actions.data(), 32);
-    return std::vector<float>(q.begin(), q.end());
-  };
-  const auto before = scores();
-  std::vector<float> changed;
-  {
-    const Mlp::FrozenWeights frozen(net);
-    EXPECT_EQ(scores(), before);
-    EXPECT_EQ(scores(), before) << "the reused packing gives the same bits";
-    net.params()[net.params().size() / 2] += 1.0f;  // a change the frozen network must not see
-    EXPECT_EQ(scores(), before);
+// forward_grouped keeps nothing of the weights between calls: one chunk reads them in
+// place, several pack them per call, and either way a changed weight is seen at once
+TEST(Mlp, GroupedForwardSeesTheCurrentWeightsOnEveryCall) {
+  for (const int samples : {32, 200}) {  // 4 groups: one chunk of 128 rows, four of 200
+    Mlp net({23, 64, 64, 1}, Activation::relu);
+    Rng rng(12);
+    net.init(rng);
+    const std::vector<float> states = random_vector(4 * 17, rng), actions = random_vector(4 * samples * 6, rng);
+    auto scores = [&](Mlp& m) {
+      const auto q = m.forward_grouped(states.data(), 4, 17, actions.data(), samples);
+      return std::vector<float>(q.begin(), q.end());
+    };
+    const auto before = scores(net);
+    EXPECT_EQ(scores(net), before) << samples;
+    net.params()[net.params().size() / 2] += 1.0f;
+    const auto changed = scores(net);
+    EXPECT_NE(changed, before) << samples;
+    Mlp fresh({23, 64, 64, 1}, Activation::relu);
+    fresh.copy_from(net);
+    EXPECT_EQ(scores(fresh), changed) << samples;
   }
-  // the scope has ended: the next call packs the current weights
-  changed = scores();
-  EXPECT_NE(changed, before);
-  Mlp fresh({23, 64, 64, 1}, Activation::relu);
-  fresh.copy_from(net);
-  const auto q = fresh.forward_grouped(states.data(), 4, 17, actions.data(), 32);
-  EXPECT_EQ(changed, std::vector<float>(q.begin(), q.end()));
 }
 
 TEST(Mlp, AdamFitsSine) {

@@ -208,7 +208,6 @@ void Td3Cem::act(std::span<const float> obs, ActMode mode, std::span<float> acti
     // (or any other act() call) never shift the numbers of training
     const std::string_view bytes(reinterpret_cast<const char*>(obs.data()), obs.size_bytes());
     Rng per_obs = act_cem_rng_.derive(hash_name(bytes));
-    const nn::Mlp::FrozenWeights frozen(critics_[0]);  // one weight packing for every CEM iteration
     cem_.maximize(1, per_obs, score_fn_, act_norm_.data());
   }
   to_env_units(act_norm_.data(), action.data());
@@ -259,7 +258,6 @@ void Td3Cem::next_actions(const float* next_obs, int rows, Rng& cem_rng, float* 
     // one CEM problem per batch row, over the target Q1
     score_net_ = &target_critics_[0];
     score_obs_ = next_obs;
-    const nn::Mlp::FrozenWeights frozen(target_critics_[0]);
     cem_.maximize(rows, cem_rng, score_fn_, out);
   }
 }

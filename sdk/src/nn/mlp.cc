@@ -299,25 +299,23 @@ std::span<const float> Mlp::forward_grouped(const float* group_x, int groups, in
   gemm_add(groups, h, group_dim, group_x, group_dim, false, w0, in, true, group_pre_.data(), h,
            gemm_ws_);
 
-  // every layer's weights packed once for all chunks: layer 0's row part, then W1, W2, ...
-  // (once for all the calls a FrozenWeights covers)
-  const bool reuse = frozen_ && packed_valid_ && packed_group_dim_ == group_dim;
-  panels_.resize(static_cast<std::size_t>(layers));
-  for (int l = 0; l < layers && !reuse; ++l) {
-    const Index lin = l == 0 ? row_dim : sizes_[l];
-    const Index ld = sizes_[l];
-    const float* w = params_.data() + w_offset_[l] + (l == 0 ? group_dim : 0);
-    const auto i = static_cast<std::size_t>(l);
-    detail::prepare_a(sizes_[l + 1], lin, w, ld, false, panels_[i]);
-  }
-  packed_valid_ = frozen_;
-  packed_group_dim_ = group_dim;
-
-  // the rows go through the whole network a chunk at a time, so the layer outputs stay in
-  // cache however many candidates there are; chunks are shared among the threads, or, when
-  // there are fewer chunks than threads, each chunk's products are
+  // the rows go through the network a chunk at a time; with several chunks, every
+  // layer's weights are packed once for all of them (layer 0's row part, then W1, W2, ...),
+  // while one chunk (CEM acting on one state) reads them in place: packing would cost more
+  // than it saves there
   const Index chunk = std::min<Index>(rows, kGroupedChunk);
   const int chunks = static_cast<int>((rows + chunk - 1) / chunk);
+  use_panels_ = chunks > 1;
+  panels_.resize(static_cast<std::size_t>(layers));
+  for (int l = 0; l < layers && use_panels_; ++l) {
+    const Index lin = l == 0 ? row_dim : sizes_[l];
+    const float* w = params_.data() + w_offset_[l] + (l == 0 ? group_dim : 0);
+    detail::prepare_a(sizes_[l + 1], lin, w, sizes_[l], false, panels_[static_cast<std::size_t>(l)]);
+  }
+
+  // chunks keep the layer outputs in cache however many candidates there are; they are
+  // shared among the threads, or, when there are fewer chunks than threads, each chunk's
+  // products are
   const int workers = std::min(threads_, chunks);
   if (chunk_scratch_.size() < static_cast<std::size_t>(workers)) chunk_scratch_.resize(static_cast<std::size_t>(workers));
   const int gemm_threads = workers == 1 ? threads_ : 1;
@@ -356,17 +354,20 @@ void Mlp::forward_chunk(ChunkScratch& s, const float* row_x, int row_dim, int ro
     for (Index o = 0; o < h; ++o) std::fill(y + o * ld + r0, y + o * ld + r1, pre[o]);
     r0 = r1;
   }
-  auto panels = [&](int l) {
-    const Index lin = l == 0 ? row_dim : sizes_[l];
-    return detail::prepared_a_in(panels_[static_cast<std::size_t>(l)], sizes_[l + 1], lin);
-  };
   auto activate = [&](int l, float* out, const detail::Epilogue& e) {
     const Activation act = l + 1 == layers ? output_ : hidden_;
     const Index k = l == 0 ? row_dim : sizes_[l];
     const float* in_t = l == 0 ? s.rows_t.data() : (out == s.a.data() ? s.b.data() : s.a.data());
     detail::Epilogue fused = e;
     fused.relu = act == Activation::relu;
-    detail::gemm(panels(l), detail::PreparedB{in_t, ld, false, k, n}, out, ld, fused, gemm_threads);
+    const detail::PreparedB b{in_t, ld, false, k, n};
+    if (use_panels_) {
+      detail::gemm(detail::prepared_a_in(panels_[static_cast<std::size_t>(l)], sizes_[l + 1], k), b, out, ld, fused,
+                   gemm_threads);
+    } else {
+      const float* w = params_.data() + w_offset_[l] + (l == 0 ? sizes_[0] - row_dim : 0);
+      detail::gemm(sizes_[l + 1], w, sizes_[l], false, b, out, ld, fused, gemm_threads);
+    }
     if (act != Activation::relu) for (Index o = 0; o < sizes_[l + 1]; ++o) apply_activation(act, {out + o * ld, static_cast<std::size_t>(n)});
   };
   activate(0, y, detail::Epilogue{.accumulate = true});

@@ -68,24 +68,6 @@ class Mlp {
   std::span<const float> forward_grouped(const float* group_x, int groups, int group_dim,
                                          const float* row_x, int rows_per_group);
 
-  // While one lives, forward_grouped packs this network's weights for its products once and
-  // reuses the packing in later calls (the iterations of one CEM maximisation), instead of
-  // packing them on every call. The parameters must not change while it lives: the network
-  // cannot see writes through params(), and would go on with the old weights.
-  class FrozenWeights {
-   public:
-    explicit FrozenWeights(Mlp& net) : net_(net) { net_.frozen_ = true; }
-    ~FrozenWeights() {
-      net_.frozen_ = false;
-      net_.packed_valid_ = false;
-    }
-    FrozenWeights(const FrozenWeights&) = delete;
-    FrozenWeights& operator=(const FrozenWeights&) = delete;
-
-   private:
-    Mlp& net_;
-  };
-
   // this = src (same shape).
   void copy_from(const Mlp& src);
   // this = (1 - tau) this + tau src (same shape).
@@ -103,9 +85,6 @@ class Mlp {
   std::vector<float> params_, grads_;
   std::vector<std::size_t> w_offset_, b_offset_;
   int threads_ = 1;
-  bool frozen_ = false;        // a FrozenWeights lives
-  bool packed_valid_ = false;  // panels_ hold the current weights (only while frozen)
-  int packed_group_dim_ = -1;  // the group_dim panels_ were packed for
   int rows_ = -1;                          // rows of the last forward; -1 before any
   std::vector<std::vector<float>> acts_;   // acts_[0] = input copy, acts_[l+1] = layer l out
   std::vector<float> delta_, delta_next_;  // backward scratch
@@ -122,6 +101,7 @@ class Mlp {
 
   std::vector<float> group_pre_;               // forward_grouped: the shared part per group
   std::vector<std::vector<float>> panels_;     // forward_grouped: each layer's packed weights
+  bool use_panels_ = false;                    // forward_grouped: this call packed them
   std::vector<ChunkScratch> chunk_scratch_;    // forward_grouped: one per thread
   std::vector<float> infer_out_;               // forward_grouped result
   std::vector<float> gemm_ws_;                 // transposed weights for the matrix products
