@@ -42,6 +42,8 @@ Rng Rng::derive(std::uint64_t index) const {
 
 std::uint64_t Rng::next_u64() { return mix(state_.key + kGolden * ++state_.counter); }
 
+std::uint64_t Rng::peek_u64(std::uint64_t ahead) const { return mix(state_.key + kGolden * (state_.counter + ahead + 1)); }
+
 float Rng::uniform() {
   // 24 random bits give every float in [0, 1) with spacing 2^-24.
   return static_cast<float>(next_u64() >> 40) * 0x1.0p-24f;

@@ -25,6 +25,12 @@ class Rng {
   Rng derive(std::uint64_t index) const;
 
   std::uint64_t next_u64();
+  // What next_u64() would return `ahead` draws from now, without drawing: counter-based
+  // draws can be taken in any order (threads filling parts of one buffer, say) and then
+  // skipped with discard, with the same numbers as drawing them one by one.
+  std::uint64_t peek_u64(std::uint64_t ahead) const;
+  // Moves the stream on by n draws.
+  void discard(std::uint64_t n) { state_.counter += n; }
   // Uniform in [0, 1).
   float uniform();
   // Uniform in [low, high).

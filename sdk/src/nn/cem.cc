@@ -16,7 +16,6 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
-#include <numeric>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -38,28 +37,23 @@ using Block = Eigen::Array<float, kBlock, 1>;
 // groups per part of the work between scoring calls (1024 candidates of 64 samples)
 constexpr std::size_t kGroupsPerPart = 16;
 
-// The uniforms of n standard normals, drawn in order: one 64-bit draw gives two 24-bit
-// uniforms, u1[i] in (0, 1] and u2[i] in [0, 1), for each of the ceil(n/2) pairs
-void draw_uniforms(Rng& rng, std::size_t n, float* u1, float* u2) {
-  const std::size_t pairs = (n + 1) / 2;
-  for (std::size_t i = 0; i < pairs; ++i) {
-    const std::uint64_t bits = rng.next_u64();
-    u1[i] = static_cast<float>((bits >> 40) + 1) * 0x1.0p-24f;          // (0, 1]
-    u2[i] = static_cast<float>((bits >> 16) & 0xFFFFFFu) * 0x1.0p-24f;  // [0, 1)
-  }
-}
-
-// Box-Muller on the pairs of block `block` (kBlock pairs) of n normals: cosines go to
-// z[0, pairs), sines to z[pairs, n); blocks are independent
-void box_muller_block(const float* u1, const float* u2, std::size_t n, std::size_t block, float* z) {
+// Block `block` (kBlock pairs) of n standard normals from `rng`'s next ceil(n/2) draws,
+// without drawing them (blocks are independent; the caller discards the draws after):
+// each 64-bit draw gives two 24-bit uniforms, u1 in (0, 1] and u2 in [0, 1), and
+// Box-Muller turns the pair into a cosine normal, to z[0, pairs), and a sine normal, to
+// z[pairs, n)
+void normals_block(const Rng& rng, std::size_t n, std::size_t block, float* z) {
   const std::size_t pairs = (n + 1) / 2;
   const std::size_t i = block * kBlock;
   const std::size_t len = std::min(kBlock, pairs - i);
   Block a, b, radius, angle, out;
   a.setOnes();
   b.setZero();
-  std::memcpy(a.data(), u1 + i, len * sizeof(float));
-  std::memcpy(b.data(), u2 + i, len * sizeof(float));
+  for (std::size_t j = 0; j < len; ++j) {
+    const std::uint64_t bits = rng.peek_u64(i + j);
+    a[static_cast<Eigen::Index>(j)] = static_cast<float>((bits >> 40) + 1) * 0x1.0p-24f;
+    b[static_cast<Eigen::Index>(j)] = static_cast<float>((bits >> 16) & 0xFFFFFFu) * 0x1.0p-24f;
+  }
   radius = (-2.0f * a.log()).sqrt();
   angle = 6.2831853071795864f * b;
   out = radius * angle.cos();
@@ -121,15 +115,14 @@ void Cem::maximize(int groups, Rng& rng, const CemScoreFn& score, float* out) {
   grow(cand_, values);
   grow(scores_, rows);
   grow(best_score_, static_cast<std::size_t>(groups));
-  grow(noise_, 2 * pairs);
   if (orders_.size() < static_cast<std::size_t>(threads_)) orders_.resize(static_cast<std::size_t>(threads_));
   for (auto& order : orders_) grow(order, samples);
   std::fill_n(mean_.begin(), groups * dim, 0.0f);
   std::fill_n(std_.begin(), groups * dim, config_.init_std);
 
   // The work between the scoring calls is shared among the threads, groups (and noise
-  // blocks) apart: the uniforms are drawn in order on the calling thread, and every other
-  // value is a function of its own inputs, so results never depend on the thread count.
+  // blocks) apart: every value is a function of its own inputs (the noise of the stream's
+  // draws by their place in it), so results never depend on the thread count.
   const int group_parts = static_cast<int>((static_cast<std::size_t>(groups) + kGroupsPerPart - 1) / kGroupsPerPart);
   const int threads = group_parts > 1 ? threads_ : 1;
   auto groups_of = [&](int part) {
@@ -140,11 +133,9 @@ void Cem::maximize(int groups, Rng& rng, const CemScoreFn& score, float* out) {
     const bool last = it + 1 == config_.iterations;
 
     // sample pre-squash values around each group's Gaussian, squash into [-1, 1]
-    const float* u1 = noise_.data();
-    const float* u2 = noise_.data() + pairs;
-    draw_uniforms(rng, values, noise_.data(), noise_.data() + pairs);
-    auto normals = [&](int block, int) { box_muller_block(u1, u2, values, static_cast<std::size_t>(block), raw_.data()); };
+    auto normals = [&](int block, int) { normals_block(rng, values, static_cast<std::size_t>(block), raw_.data()); };
     parallel_for(threads, static_cast<int>((pairs + kBlock - 1) / kBlock), normals);
+    rng.discard(pairs);
     auto sample = [&](int part, int) {
       const auto [g0, g1] = groups_of(part);
       for (std::size_t g = g0; g < g1; ++g) {
@@ -180,10 +171,16 @@ void Cem::select_elites(std::size_t g, int it, bool last, std::vector<int>& orde
   for (std::size_t i = 0; i < samples; ++i)
     if (std::isnan(s[i])) s[i] = -std::numeric_limits<float>::infinity();
 
-  // elites: the best `elites` samples of this group, ties to the lower index
-  std::iota(order.begin(), order.begin() + samples, 0);
-  std::partial_sort(order.begin(), order.begin() + elites, order.begin() + samples,
-                    [s](int a, int b) { return s[a] > s[b] || (s[a] == s[b] && a < b); });
+  // elites: the best `elites` samples of this group, best first, ties to the lower index
+  // (what a partial sort by that order gives), kept by insertion as the samples go past:
+  // most fall below the last elite at one comparison
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < samples; ++i) {
+    if (kept == elites && !(s[i] > s[order[kept - 1]])) continue;
+    std::size_t at = kept < elites ? kept++ : kept - 1;
+    for (; at > 0 && s[i] > s[order[at - 1]]; --at) order[at] = order[at - 1];
+    order[at] = static_cast<int>(i);
+  }
 
   // the best candidate over all iterations is the answer
   const int top = order[0];

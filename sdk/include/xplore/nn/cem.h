@@ -48,7 +48,6 @@ class Cem {
   int action_dim_ = 0;
   CemConfig config_;
   std::vector<float> mean_, std_, raw_, cand_, scores_, best_score_;
-  std::vector<float> noise_;  // uniforms for Box-Muller
   std::vector<std::vector<int>> orders_;  // per thread: a group's samples by score
   int threads_ = 1;
 
