@@ -7,13 +7,8 @@
 namespace xplore {
 namespace {
 
-constexpr std::uint64_t kGolden = 0x9e3779b97f4a7c15ULL;
-
-std::uint64_t mix(std::uint64_t z) {
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
+constexpr std::uint64_t kGolden = detail::kRngGolden;
+std::uint64_t mix(std::uint64_t z) { return detail::rng_mix(z); }
 
 }  // namespace
 
@@ -42,7 +37,6 @@ Rng Rng::derive(std::uint64_t index) const {
 
 std::uint64_t Rng::next_u64() { return mix(state_.key + kGolden * ++state_.counter); }
 
-std::uint64_t Rng::peek_u64(std::uint64_t ahead) const { return mix(state_.key + kGolden * (state_.counter + ahead + 1)); }
 
 float Rng::uniform() {
   // 24 random bits give every float in [0, 1) with spacing 2^-24.

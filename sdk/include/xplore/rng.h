@@ -6,6 +6,16 @@
 
 namespace xplore {
 
+namespace detail {
+inline constexpr std::uint64_t kRngGolden = 0x9e3779b97f4a7c15ULL;
+// SplitMix64's finaliser
+inline std::uint64_t rng_mix(std::uint64_t z) {
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+}  // namespace detail
+
 // A stream is a 64-bit key and a 64-bit counter; each draw hashes (key, counter) with
 // SplitMix64's finaliser. Deriving by name gives independent streams, so adding a new
 // consumer of randomness never shifts another's numbers. The whole state is two words.
@@ -28,7 +38,9 @@ class Rng {
   // What next_u64() would return `ahead` draws from now, without drawing: counter-based
   // draws can be taken in any order (threads filling parts of one buffer, say) and then
   // skipped with discard, with the same numbers as drawing them one by one.
-  std::uint64_t peek_u64(std::uint64_t ahead) const;
+  std::uint64_t peek_u64(std::uint64_t ahead) const {
+    return detail::rng_mix(state_.key + detail::kRngGolden * (state_.counter + ahead + 1));
+  }
   // Moves the stream on by n draws.
   void discard(std::uint64_t n) { state_.counter += n; }
   // Uniform in [0, 1).

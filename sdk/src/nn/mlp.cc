@@ -34,8 +34,10 @@ using ConstVectorMap = Eigen::Map<const Eigen::VectorXf>;
 // both chunk buffers in L2 (512 measured within noise of it, 1024 much slower)
 constexpr Index kGroupedChunk = 256;
 constexpr Index kLdPad = 16;
-// inputs narrower than this take the transposed weight-gradient product (a panel is 32 wide)
-constexpr Index kNarrowInput = 32;
+// the matrix products' panels of c are 32 columns wide; inputs narrower than that take the
+// transposed weight-gradient product
+constexpr Index kPanelColumns = 32;
+constexpr Index kNarrowInput = kPanelColumns;
 
 using detail::gemm_add;
 using detail::grow;
@@ -344,38 +346,48 @@ void Mlp::forward_chunk(ChunkScratch& s, const float* row_x, int row_dim, int ro
   for (Index r = 0; r < n; ++r)
     for (int j = 0; j < row_dim; ++j) s.rows_t[j * ld + r] = x[r * row_dim + j];
 
-  // first layer: y^T = group_pre[group]^T + W0[:, group_dim:] x^T, feature by feature
-  const Index h = sizes_[1];
-  float* y = s.a.data();
-  for (Index r0 = 0; r0 < n;) {
-    const Index group = (first + r0) / rows_per_group;
-    const Index r1 = std::min(n, (group + 1) * rows_per_group - first);
-    const float* pre = group_pre_.data() + group * h;
-    for (Index o = 0; o < h; ++o) std::fill(y + o * ld + r0, y + o * ld + r1, pre[o]);
-    r0 = r1;
-  }
-  auto activate = [&](int l, float* out, const detail::Epilogue& e) {
+  // the product of layer l into `out` for the chunk's columns [c0, c1), with activation
+  auto activate = [&](int l, float* out, const detail::Epilogue& e, Index c0, Index c1) {
     const Activation act = l + 1 == layers ? output_ : hidden_;
     const Index k = l == 0 ? row_dim : sizes_[l];
     const float* in_t = l == 0 ? s.rows_t.data() : (out == s.a.data() ? s.b.data() : s.a.data());
     detail::Epilogue fused = e;
     fused.relu = act == Activation::relu;
-    const detail::PreparedB b{in_t, ld, false, k, n};
+    const detail::PreparedB b{in_t + c0, ld, false, k, c1 - c0};
     if (use_panels_) {
-      detail::gemm(detail::prepared_a_in(panels_[static_cast<std::size_t>(l)], sizes_[l + 1], k), b, out, ld, fused,
-                   gemm_threads);
+      detail::gemm(detail::prepared_a_in(panels_[static_cast<std::size_t>(l)], sizes_[l + 1], k), b, out + c0, ld,
+                   fused, gemm_threads);
     } else {
       const float* w = params_.data() + w_offset_[l] + (l == 0 ? sizes_[0] - row_dim : 0);
-      detail::gemm(sizes_[l + 1], w, sizes_[l], false, b, out, ld, fused, gemm_threads);
+      detail::gemm(sizes_[l + 1], w, sizes_[l], false, b, out + c0, ld, fused, gemm_threads);
     }
-    if (act != Activation::relu) for (Index o = 0; o < sizes_[l + 1]; ++o) apply_activation(act, {out + o * ld, static_cast<std::size_t>(n)});
+    if (act != Activation::relu)
+      for (Index o = 0; o < sizes_[l + 1]; ++o)
+        apply_activation(act, {out + o * ld + c0, static_cast<std::size_t>(c1 - c0)});
   };
-  activate(0, y, detail::Epilogue{.accumulate = true});
+
+  // first layer: y^T = group_pre[group]^T + W0[:, group_dim:] x^T, feature by feature.
+  // A group as wide as a 32-column panel gets its shared part as its own product's row
+  // bias; narrower groups' shared parts are written first and the product added to them
+  // (the same sums either way, without a pass over the chunk's outputs)
+  const Index h = sizes_[1];
+  float* y = s.a.data();
+  const bool per_group = rows_per_group >= kPanelColumns && row_dim > 0;
+  for (Index r0 = 0; r0 < n;) {
+    const Index group = (first + r0) / rows_per_group;
+    const Index r1 = std::min(n, (group + 1) * rows_per_group - first);
+    const float* pre = group_pre_.data() + group * h;
+    if (per_group) activate(0, y, detail::Epilogue{.accumulate = false, .row_bias = pre}, r0, r1);
+    else
+      for (Index o = 0; o < h; ++o) std::fill(y + o * ld + r0, y + o * ld + r1, pre[o]);
+    r0 = r1;
+  }
+  if (!per_group) activate(0, y, detail::Epilogue{.accumulate = true}, 0, n);
 
   // the rest of the network, ping-ponging between the two buffers
   for (int l = 1; l < layers; ++l) {
     y = y == s.a.data() ? s.b.data() : s.a.data();
-    activate(l, y, detail::Epilogue{.accumulate = false, .row_bias = params_.data() + b_offset_[l]});
+    activate(l, y, detail::Epilogue{.accumulate = false, .row_bias = params_.data() + b_offset_[l]}, 0, n);
   }
 
   // back to one row per candidate
