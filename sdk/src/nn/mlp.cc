@@ -33,6 +33,10 @@ using ConstVectorMap = Eigen::Map<const Eigen::VectorXf>;
 // rows per pass of forward_grouped through the whole network: 256 rows of 256 floats keep
 // both chunk buffers in L2 (512 measured within noise of it, 1024 much slower)
 constexpr Index kGroupedChunk = 256;
+// Buffers of layer values are kept in rows this much longer than the values when their
+// width is a multiple of 64 floats (a hidden layer's values and deltas; forward_grouped's
+// feature rows of a chunk): at such a stride a product's 32-column panel of B falls in a
+// few L1 sets and misses (1-3% on 256-wide layers)
 constexpr Index kLdPad = 16;
 // the matrix products' panels of c are 32 columns wide; inputs narrower than that take the
 // transposed weight-gradient product
@@ -65,9 +69,9 @@ void blockwise(float* x, std::size_t n, F f) {
   }
 }
 
-// out (rows x width) = `row` repeated, ready for a product to be added
-void fill_rows(float* out, Index rows, const float* row, Index width) {
-  for (Index r = 0; r < rows; ++r) std::memcpy(out + r * width, row, width * sizeof(float));
+// out (rows x width, rows ld apart) = `row` repeated, ready for a product to be added
+void fill_rows(float* out, Index rows, const float* row, Index width, Index ld) {
+  for (Index r = 0; r < rows; ++r) std::memcpy(out + r * ld, row, width * sizeof(float));
 }
 
 // delta *= f'(pre) for y = f(pre), written in terms of the layer output y
@@ -169,6 +173,13 @@ std::span<float> Mlp::bias(int layer) {
   return {params_.data() + b_offset_[layer], static_cast<std::size_t>(sizes_[layer + 1])};
 }
 
+Index Mlp::values_ld(int l) const {
+  // hidden layers only: the input copy and the output stay as the caller's rows
+  const int layers = static_cast<int>(sizes_.size()) - 1;
+  const Index width = sizes_[static_cast<std::size_t>(l)];
+  return l == 0 || l == layers || width % 64 != 0 ? width : width + kLdPad;
+}
+
 std::span<const float> Mlp::forward(const float* x, int rows) {
   if (sizes_.empty()) throw std::logic_error("Mlp::forward: the network has no layers");
   if (rows < 0) throw std::invalid_argument("Mlp::forward: negative row count");
@@ -182,23 +193,23 @@ std::span<const float> Mlp::forward(const float* x, int rows) {
 
   for (int l = 0; l < layers; ++l) {
     const Index in = sizes_[l], out = sizes_[l + 1];
-    const std::size_t n = static_cast<std::size_t>(rows) * out;
-    grow(acts_[l + 1], n);
+    const Index lda = values_ld(l), ldy = values_ld(l + 1);
+    grow(acts_[l + 1], static_cast<std::size_t>(rows) * ldy);
     float* y = acts_[l + 1].data();
     const float* w = params_.data() + w_offset_[l];
     const float* b = params_.data() + b_offset_[l];
     const Activation act = l + 1 == layers ? output_ : hidden_;
-    if (detail::is_gemv(rows, out, false, true, in, in, out)) {
-      fill_rows(y, rows, b, out);
-      gemm_add(rows, out, in, acts_[l].data(), in, false, w, in, true, y, out, gemm_ws_);
-      apply_activation(act, {y, n});
+    if (detail::is_gemv(rows, out, false, true, lda, in, ldy)) {
+      fill_rows(y, rows, b, out, ldy);
+      gemm_add(rows, out, in, acts_[l].data(), lda, false, w, in, true, y, ldy, gemm_ws_);
+      activate_rows(act, y, rows, out, ldy);
       continue;
     }
     // y = x W^T + b, the ReLU fused into the product's stores
     const auto wt = detail::prepare_b(in, out, w, in, true, gemm_ws_, threads_);
     const detail::Epilogue e{.accumulate = false, .col_bias = b, .relu = act == Activation::relu};
-    detail::gemm(rows, acts_[l].data(), in, false, wt, y, out, e, threads_);
-    if (act != Activation::relu) apply_activation(act, {y, n});
+    detail::gemm(rows, acts_[l].data(), lda, false, wt, y, ldy, e, threads_);
+    if (act != Activation::relu) activate_rows(act, y, rows, out, ldy);
   }
   return {acts_[layers].data(), static_cast<std::size_t>(rows) * sizes_.back()};
 }
@@ -209,9 +220,10 @@ void Mlp::backward(const float* dy, float* dx) {
   const Index rows = rows_;
   if (rows == 0) return;
 
-  const int widest = *std::max_element(sizes_.begin() + 1, sizes_.end());
-  grow(delta_, static_cast<std::size_t>(rows) * widest);
-  grow(delta_next_, static_cast<std::size_t>(rows) * widest);
+  Index widest = 0;
+  for (int l = 1; l <= layers; ++l) widest = std::max(widest, values_ld(l));
+  grow(delta_, static_cast<std::size_t>(rows * widest));
+  grow(delta_next_, static_cast<std::size_t>(rows * widest));
 
   // delta = dL/d(pre-activation) of the last layer
   const std::size_t out_values = static_cast<std::size_t>(rows) * sizes_.back();
@@ -220,6 +232,7 @@ void Mlp::backward(const float* dy, float* dx) {
 
   for (int l = layers - 1; l >= 0; --l) {
     const Index in = sizes_[l], out = sizes_[l + 1];
+    const Index lda = values_ld(l), ldd = values_ld(l + 1);  // layer l's input; its delta
     const float* a = acts_[l].data();
     const float* w = params_.data() + w_offset_[l];
 
@@ -227,38 +240,46 @@ void Mlp::backward(const float* dy, float* dx) {
     add_weight_gradient(l, a);
     float* db = grads_.data() + b_offset_[l];
     for (Index r = 0; r < rows; ++r) {
-      const float* d = delta_.data() + r * out;
+      const float* d = delta_.data() + r * ldd;
       for (Index o = 0; o < out; ++o) db[o] += d[o];
     }
 
-    // delta of the layer below = (delta W) * f'(its output)
+    // delta of the layer below = (delta W) * f'(its output), rows lda apart like its output
     if (l > 0) {
-      const std::size_t n = static_cast<std::size_t>(rows) * in;
-      if (detail::is_gemv(rows, in, false, false, out, in, in)) {
-        std::fill_n(delta_next_.data(), n, 0.0f);
-        gemm_add(rows, in, out, delta_.data(), out, false, w, in, false, delta_next_.data(), in, gemm_ws_);
-        multiply_derivative(hidden_, delta_next_.data(), a, n);
+      if (detail::is_gemv(rows, in, false, false, ldd, in, lda)) {
+        for (Index r = 0; r < rows; ++r) std::fill_n(delta_next_.data() + r * lda, in, 0.0f);
+        gemm_add(rows, in, out, delta_.data(), ldd, false, w, in, false, delta_next_.data(), lda, gemm_ws_);
+        for (Index r = 0; r < rows; ++r)
+          multiply_derivative(hidden_, delta_next_.data() + r * lda, a + r * lda, static_cast<std::size_t>(in));
       } else {
         // ReLU's derivative is fused into the product's stores; the others follow it
         const bool relu = hidden_ == Activation::relu;
         const detail::Epilogue e{.accumulate = false, .keep_positive = relu ? a : nullptr};
-        detail::gemm(rows, delta_.data(), out, false, detail::prepare_b(out, in, w, in, false, gemm_ws_),
-                     delta_next_.data(), in, e, threads_);
-        if (!relu) multiply_derivative(hidden_, delta_next_.data(), a, n);
+        detail::gemm(rows, delta_.data(), ldd, false, detail::prepare_b(out, in, w, in, false, gemm_ws_),
+                     delta_next_.data(), lda, e, threads_);
+        if (!relu)
+          for (Index r = 0; r < rows; ++r)
+            multiply_derivative(hidden_, delta_next_.data() + r * lda, a + r * lda, static_cast<std::size_t>(in));
       }
       std::swap(delta_, delta_next_);
     } else if (dx) {
       std::fill_n(dx, static_cast<std::size_t>(rows) * in, 0.0f);
-      gemm_add(rows, in, out, delta_.data(), out, false, w, in, false, dx, in, gemm_ws_, threads_);
+      gemm_add(rows, in, out, delta_.data(), ldd, false, w, in, false, dx, in, gemm_ws_, threads_);
     }
   }
 }
 
+void Mlp::activate_rows(Activation act, float* y, Index rows, Index width, Index ld) {
+  if (ld == width) return apply_activation(act, {y, static_cast<std::size_t>(rows * width)});
+  for (Index r = 0; r < rows; ++r) apply_activation(act, {y + r * ld, static_cast<std::size_t>(width)});
+}
+
 void Mlp::add_weight_gradient(int l, const float* a) {
   const Index rows = rows_, in = sizes_[l], out = sizes_[l + 1];
+  const Index lda = values_ld(l), ldd = values_ld(l + 1);
   float* dw = grads_.data() + w_offset_[l];
   if (in >= kNarrowInput || out <= in) {
-    gemm_add(out, in, rows, delta_.data(), out, true, a, in, false, dw, in, gemm_ws_, threads_);
+    gemm_add(out, in, rows, delta_.data(), ldd, true, a, lda, false, dw, in, gemm_ws_, threads_);
     return;
   }
   // a narrow input (the first layer's 23 of a critic) would fill a fraction of every
@@ -266,7 +287,7 @@ void Mlp::add_weight_gradient(int l, const float* a) {
   // products, added to dW after them rather than before (the same bits on zeroed grads)
   grow(dw_t_, static_cast<std::size_t>(in) * out);
   const detail::Epilogue e{.accumulate = false};
-  detail::gemm(in, a, in, true, detail::prepare_b(rows, out, delta_.data(), out, false, gemm_ws_), dw_t_.data(), out,
+  detail::gemm(in, a, lda, true, detail::prepare_b(rows, out, delta_.data(), ldd, false, gemm_ws_), dw_t_.data(), out,
                e, threads_);
   for (Index o = 0; o < out; ++o)
     for (Index i = 0; i < in; ++i) dw[o * in + i] += dw_t_[i * out + o];
@@ -297,7 +318,7 @@ std::span<const float> Mlp::forward_grouped(const float* group_x, int groups, in
   const Index h = sizes_[1];
   const float* w0 = params_.data() + w_offset_[0];
   grow(group_pre_, static_cast<std::size_t>(groups) * h);
-  fill_rows(group_pre_.data(), groups, params_.data() + b_offset_[0], h);
+  fill_rows(group_pre_.data(), groups, params_.data() + b_offset_[0], h, h);
   gemm_add(groups, h, group_dim, group_x, group_dim, false, w0, in, true, group_pre_.data(), h,
            gemm_ws_);
 
@@ -334,8 +355,7 @@ void Mlp::forward_chunk(ChunkScratch& s, const float* row_x, int row_dim, int ro
                         int gemm_threads) {
   const int layers = static_cast<int>(sizes_.size()) - 1;
   const int widest = *std::max_element(sizes_.begin() + 1, sizes_.end());
-  // feature rows kLdPad floats longer than the chunk: a power-of-two stride would put a
-  // product's B panel (32 columns of every k) in a few L1 sets, which then miss
+  // feature rows kLdPad floats longer than the chunk (see kLdPad)
   const Index ld = n + kLdPad;
   grow(s.rows_t, static_cast<std::size_t>(row_dim) * ld);
   grow(s.a, static_cast<std::size_t>(widest) * ld);

@@ -94,6 +94,10 @@ class Mlp {
   struct ChunkScratch {
     std::vector<float> rows_t, a, b;
   };
+  // floats between rows of layer l's values in acts_[l] (and of their delta)
+  std::ptrdiff_t values_ld(int l) const;
+  // act on rows of `width` values, ld apart
+  static void activate_rows(Activation act, float* y, std::ptrdiff_t rows, std::ptrdiff_t width, std::ptrdiff_t ld);
   // grads of layer l's weights += delta_^T a (a: the layer's input, rows_ rows)
   void add_weight_gradient(int l, const float* a);
   void forward_chunk(ChunkScratch& s, const float* row_x, int row_dim, int rows_per_group, std::ptrdiff_t first,
