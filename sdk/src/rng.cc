@@ -5,12 +5,9 @@
 #include <stdexcept>
 
 namespace xplore {
-namespace {
 
-constexpr std::uint64_t kGolden = detail::kRngGolden;
-std::uint64_t mix(std::uint64_t z) { return detail::rng_mix(z); }
-
-}  // namespace
+using detail::kRngGolden;
+using detail::rng_mix;
 
 std::uint64_t hash_name(std::string_view name) {
   std::uint64_t h = 0xcbf29ce484222325ULL;
@@ -21,21 +18,25 @@ std::uint64_t hash_name(std::string_view name) {
   return h;
 }
 
-Rng::Rng(std::uint64_t seed) { state_.key = mix(seed + kGolden); }
+Rng::Rng(std::uint64_t seed) { state_.key = rng_mix(seed + kRngGolden); }
 
 Rng Rng::derive(std::string_view name) const {
   Rng r;
-  r.state_.key = mix(state_.key ^ mix(hash_name(name)));
+  r.state_.key = rng_mix(state_.key ^ rng_mix(hash_name(name)));
   return r;
 }
 
 Rng Rng::derive(std::uint64_t index) const {
   Rng r;
-  r.state_.key = mix(state_.key + mix(index + 0x632be59bd9b4e019ULL));
+  r.state_.key = rng_mix(state_.key + rng_mix(index + 0x632be59bd9b4e019ULL));
   return r;
 }
 
-std::uint64_t Rng::next_u64() { return mix(state_.key + kGolden * ++state_.counter); }
+std::uint64_t Rng::next_u64() {
+  const std::uint64_t x = peek_u64(0);
+  ++state_.counter;
+  return x;
+}
 
 
 float Rng::uniform() {

@@ -108,6 +108,19 @@ inline float vsum(Vec a) { return a; }
   return vsum(total);
 }
 
+// The best FLOP per CPU second of `runs` runs of `iterations` on this thread
+inline double best_rate(long iterations, int runs) {
+  volatile float sink = 0;
+  double best = 0;
+  for (int run = 0; run < runs; ++run) {
+    const double t0 = thread_cpu_seconds();
+    sink = sink + fma_chains(iterations, 1.0f + 1e-3f * static_cast<float>(run));
+    const double seconds = thread_cpu_seconds() - t0;
+    best = std::max(best, 2.0 * kChains * kLanes * static_cast<double>(iterations) / seconds);
+  }
+  return best;
+}
+
 }  // namespace detail
 
 // Measures once per program (the best of several ~50 ms runs, after a warm-up that lets
@@ -124,15 +137,8 @@ inline const FmaPeak& fma_peak() {
       if (thread_cpu_seconds() - t0 > 0.05) break;
       iterations *= 2;
     }
-    double best = 0;
-    for (int run = 0; run < 7; ++run) {
-      const double t0 = thread_cpu_seconds();
-      sink = sink + fma_chains(iterations, 1.0f + 1e-3f * static_cast<float>(run));
-      const double seconds = thread_cpu_seconds() - t0;
-      best = std::max(best, 2.0 * kChains * kLanes * static_cast<double>(iterations) / seconds);
-    }
     FmaPeak p;
-    p.flops_per_s = best;
+    p.flops_per_s = best_rate(iterations, 7);
     p.lanes = kLanes;
     p.isa = kIsa;
     p.iterations = iterations;
@@ -144,19 +150,7 @@ inline const FmaPeak& fma_peak() {
 // The peak again, now: the best of three ~8 ms runs on this thread. This machine's clock
 // moves with its load (the peak measured here ranges over about 10%), so a benchmark's
 // fraction of the peak is taken against one measured right after its loop.
-inline double fma_peak_now() {
-  using namespace detail;
-  const long iterations = std::max(1L, fma_peak().iterations / 6);
-  volatile float sink = 0;
-  double best = 0;
-  for (int run = 0; run < 3; ++run) {
-    const double t0 = thread_cpu_seconds();
-    sink = sink + fma_chains(iterations, 1.0f + 1e-3f * static_cast<float>(run));
-    const double seconds = thread_cpu_seconds() - t0;
-    best = std::max(best, 2.0 * kChains * kLanes * static_cast<double>(iterations) / seconds);
-  }
-  return best;
-}
+inline double fma_peak_now() { return detail::best_rate(std::max(1L, fma_peak().iterations / 6), 3); }
 
 // Adds the peak to the benchmark's context line (printed once before the table).
 inline void add_fma_peak_context() {

@@ -240,7 +240,7 @@ TEST(Mlp, ForwardGroupedEqualsForwardOnConcatenatedInputs) {
 // forward_grouped keeps nothing of the weights between calls: one chunk reads them in
 // place, several pack them per call, and either way a changed weight is seen at once
 TEST(Mlp, GroupedForwardSeesTheCurrentWeightsOnEveryCall) {
-  for (const int samples : {32, 200}) {  // 4 groups: one chunk of 128 rows, four of 200
+  for (const int samples : {32, 200}) {  // 4 groups: 128 rows in one chunk, 800 rows in four
     Mlp net({23, 64, 64, 1}, Activation::relu);
     Rng rng(12);
     net.init(rng);

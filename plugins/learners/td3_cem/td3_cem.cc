@@ -134,12 +134,11 @@ Td3Cem::Td3Cem(const Config& config, const LearnerContext& ctx) : config_(config
   }
   // every network's matrix products share the run's thread budget; the twin critics'
   // independent steps also run side by side on it
-  const int threads = std::max(1, ctx.threads);
-  threads_ = threads;
+  threads_ = std::max(1, ctx.threads);
   for (int i = 0; i < 2; ++i) {
-    critics_[i].set_threads(threads);
-    target_critics_[i].set_threads(threads);
-    critic_opts_[i].set_threads(threads);
+    critics_[i].set_threads(threads_);
+    target_critics_[i].set_threads(threads_);
+    critic_opts_[i].set_threads(threads_);
   }
   if (config_.policy == PolicyKind::actor) {
     const auto actor_sizes = layer_sizes(obs_dim_, config_.hidden, config_.layers, act_dim_);
@@ -149,9 +148,9 @@ Td3Cem::Td3Cem(const Config& config, const LearnerContext& ctx) : config_(config
     target_actor_ = nn::Mlp(actor_sizes, nn::Activation::relu, nn::Activation::tanh);
     target_actor_.copy_from(actor_);
     actor_opt_ = nn::Adam(actor_.num_params(), nn::AdamConfig{.lr = config_.actor_lr});
-    actor_.set_threads(threads);
-    target_actor_.set_threads(threads);
-    actor_opt_.set_threads(threads);
+    actor_.set_threads(threads_);
+    target_actor_.set_threads(threads_);
+    actor_opt_.set_threads(threads_);
   }
 
   cem_ = nn::Cem(act_dim_, nn::CemConfig{.samples = config_.cem_samples,

@@ -65,15 +65,15 @@ void normals_block(const Rng& rng, std::size_t n, std::size_t block, float* z) {
   }
 }
 
-// x[0, n) = tanh(x)
-void tanh_in_place(float* x, std::size_t n) {
+// to[0, n) = tanh(from[0, n))
+void tanh_into(const float* from, float* to, std::size_t n) {
   Block in, out;
   for (std::size_t i = 0; i < n; i += kBlock) {
     const std::size_t len = std::min(kBlock, n - i);
     in.setZero();
-    std::memcpy(in.data(), x + i, len * sizeof(float));
+    std::memcpy(in.data(), from + i, len * sizeof(float));
     out = in.tanh();
-    std::memcpy(x + i, out.data(), len * sizeof(float));
+    std::memcpy(to + i, out.data(), len * sizeof(float));
   }
 }
 
@@ -147,8 +147,7 @@ void Cem::maximize(int groups, Rng& rng, const CemScoreFn& score, float* out) {
         }
       }
       const std::size_t v0 = g0 * samples * dim, v1 = g1 * samples * dim;
-      std::memcpy(cand_.data() + v0, raw_.data() + v0, (v1 - v0) * sizeof(float));
-      tanh_in_place(cand_.data() + v0, v1 - v0);
+      tanh_into(raw_.data() + v0, cand_.data() + v0, v1 - v0);
     };
     parallel_for(threads, group_parts, sample);
 

@@ -1,7 +1,7 @@
 // The SDK's one matrix-product path (internal to libxplore_sdk): row-major float GEMM.
 // With AVX-512 (gemm_avx512.cc) a register-blocked kernel of our own, 12 (or 8 or 4) rows
-// by 32 columns, over A packed in 12-row panels and B read in place or transposed once
-// into a caller-owned buffer; elsewhere Eigen 3.4's kernel (gemm_eigen.cc). Every output
+// by 32 columns, over A read in place (or packed once in 12-row panels for many products)
+// and B read in place or transposed once into a caller-owned buffer; elsewhere Eigen 3.4's kernel (gemm_eigen.cc). Every output
 // value is one chain of fused multiply-adds in k order (per k block of 256), so a
 // product's result does not depend on the thread count or on how its rows are split. A
 // warm caller allocates nothing. Used by Mlp and Conv2d.

@@ -1,5 +1,6 @@
 // The AVX-512 GEMM of gemm.h: a 12 x 32 register-blocked kernel (24 accumulators) over
-// A packed 12 rows at a time and row-major B, in k blocks of 256.
+// A read in place (or from panels packed 12 rows at a time) and row-major B, in k blocks
+// of 256.
 #include "gemm.h"
 
 #if defined(__AVX512F__)
@@ -210,9 +211,9 @@ void tile(Index kc, const APanel& a, const PreparedB& b, Index k0, Index j, floa
 
 // Rows [i_begin, i_end) of c, every column, every k block, in 12-row blocks, kMc rows at
 // a time. For each k block and 32-column panel of B, every block of those rows goes through
-// before the next panel, so the panel (32 x 256 floats) stays in L1 while A's packed
-// panels stream past it from L2. A comes from prepared panels (panels != nullptr:
-// block-major, k-major inside, 12 rows per k) or is packed here, one k block at a time.
+// before the next panel, so the panel (32 x 256 floats) stays in L1 while A's rows
+// stream past it from L2. A comes from prepared panels (panels != nullptr: block-major,
+// k-major inside, 12 rows per k) or is read where it is (see rows()).
 struct RowRanges {
   Index m, k;
   const float* panels;

@@ -25,10 +25,6 @@ namespace xplore::nn {
 namespace {
 
 using Index = Eigen::Index;
-using RowMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-using ConstStridedMap = Eigen::Map<const RowMatrix, 0, Eigen::OuterStride<>>;
-using VectorMap = Eigen::Map<Eigen::VectorXf>;
-using ConstVectorMap = Eigen::Map<const Eigen::VectorXf>;
 
 // rows per pass of forward_grouped through the whole network: 256 rows of 256 floats keep
 // both chunk buffers in L2 (512 measured within noise of it, 1024 much slower)
@@ -38,6 +34,7 @@ constexpr Index kGroupedChunk = 256;
 // feature rows of a chunk): at such a stride a product's 32-column panel of B falls in a
 // few L1 sets and misses (1-3% on 256-wide layers)
 constexpr Index kLdPad = 16;
+Index padded_ld(Index width) { return width % 64 == 0 ? width + kLdPad : width; }
 // the matrix products' panels of c are 32 columns wide; inputs narrower than that take the
 // transposed weight-gradient product
 constexpr Index kPanelColumns = 32;
@@ -91,6 +88,12 @@ void multiply_derivative(Activation act, float* delta, const float* y, std::size
   }
 }
 
+// the same on rows of `width` values, ld apart
+void multiply_derivative_rows(Activation act, float* delta, const float* y, Index rows, Index width, Index ld) {
+  for (Index r = 0; r < rows; ++r)
+    multiply_derivative(act, delta + r * ld, y + r * ld, static_cast<std::size_t>(width));
+}
+
 std::string shape_text(const std::vector<std::uint64_t>& sizes) {
   std::string text;
   for (std::size_t i = 0; i < sizes.size(); ++i) {
@@ -123,6 +126,16 @@ void apply_activation(Activation a, std::span<float> x) {
       break;
   }
 }
+
+namespace {
+
+// apply_activation on rows of `width` values, ld apart
+void activate_rows(Activation act, float* y, Index rows, Index width, Index ld) {
+  if (ld == width) return apply_activation(act, {y, static_cast<std::size_t>(rows * width)});
+  for (Index r = 0; r < rows; ++r) apply_activation(act, {y + r * ld, static_cast<std::size_t>(width)});
+}
+
+}  // namespace
 
 Mlp::Mlp(std::vector<int> sizes, Activation hidden, Activation output)
     : sizes_(std::move(sizes)), hidden_(hidden), output_(output) {
@@ -177,7 +190,7 @@ Index Mlp::values_ld(int l) const {
   // hidden layers only: the input copy and the output stay as the caller's rows
   const int layers = static_cast<int>(sizes_.size()) - 1;
   const Index width = sizes_[static_cast<std::size_t>(l)];
-  return l == 0 || l == layers || width % 64 != 0 ? width : width + kLdPad;
+  return l == 0 || l == layers ? width : padded_ld(width);
 }
 
 std::span<const float> Mlp::forward(const float* x, int rows) {
@@ -249,17 +262,14 @@ void Mlp::backward(const float* dy, float* dx) {
       if (detail::is_gemv(rows, in, false, false, ldd, in, lda)) {
         for (Index r = 0; r < rows; ++r) std::fill_n(delta_next_.data() + r * lda, in, 0.0f);
         gemm_add(rows, in, out, delta_.data(), ldd, false, w, in, false, delta_next_.data(), lda, gemm_ws_);
-        for (Index r = 0; r < rows; ++r)
-          multiply_derivative(hidden_, delta_next_.data() + r * lda, a + r * lda, static_cast<std::size_t>(in));
+        multiply_derivative_rows(hidden_, delta_next_.data(), a, rows, in, lda);
       } else {
         // ReLU's derivative is fused into the product's stores; the others follow it
         const bool relu = hidden_ == Activation::relu;
         const detail::Epilogue e{.accumulate = false, .keep_positive = relu ? a : nullptr};
         detail::gemm(rows, delta_.data(), ldd, false, detail::prepare_b(out, in, w, in, false, gemm_ws_),
                      delta_next_.data(), lda, e, threads_);
-        if (!relu)
-          for (Index r = 0; r < rows; ++r)
-            multiply_derivative(hidden_, delta_next_.data() + r * lda, a + r * lda, static_cast<std::size_t>(in));
+        if (!relu) multiply_derivative_rows(hidden_, delta_next_.data(), a, rows, in, lda);
       }
       std::swap(delta_, delta_next_);
     } else if (dx) {
@@ -267,11 +277,6 @@ void Mlp::backward(const float* dy, float* dx) {
       gemm_add(rows, in, out, delta_.data(), ldd, false, w, in, false, dx, in, gemm_ws_, threads_);
     }
   }
-}
-
-void Mlp::activate_rows(Activation act, float* y, Index rows, Index width, Index ld) {
-  if (ld == width) return apply_activation(act, {y, static_cast<std::size_t>(rows * width)});
-  for (Index r = 0; r < rows; ++r) apply_activation(act, {y + r * ld, static_cast<std::size_t>(width)});
 }
 
 void Mlp::add_weight_gradient(int l, const float* a) {
@@ -328,9 +333,9 @@ std::span<const float> Mlp::forward_grouped(const float* group_x, int groups, in
   // than it saves there
   const Index chunk = std::min<Index>(rows, kGroupedChunk);
   const int chunks = static_cast<int>((rows + chunk - 1) / chunk);
-  use_panels_ = chunks > 1;
+  const bool packed = chunks > 1;
   panels_.resize(static_cast<std::size_t>(layers));
-  for (int l = 0; l < layers && use_panels_; ++l) {
+  for (int l = 0; l < layers && packed; ++l) {
     const Index lin = l == 0 ? row_dim : sizes_[l];
     const float* w = params_.data() + w_offset_[l] + (l == 0 ? group_dim : 0);
     detail::prepare_a(sizes_[l + 1], lin, w, sizes_[l], false, panels_[static_cast<std::size_t>(l)]);
@@ -344,19 +349,18 @@ std::span<const float> Mlp::forward_grouped(const float* group_x, int groups, in
   const int gemm_threads = workers == 1 ? threads_ : 1;
   auto run_chunk = [&](int c, int worker) {
     const Index first = static_cast<Index>(c) * chunk;
-    forward_chunk(chunk_scratch_[static_cast<std::size_t>(worker)], row_x, row_dim, rows_per_group, first,
+    forward_chunk(chunk_scratch_[static_cast<std::size_t>(worker)], packed, row_x, row_dim, rows_per_group, first,
                   std::min(chunk, rows - first), gemm_threads);
   };
   detail::parallel_for(workers, chunks, run_chunk);
   return {infer_out_.data(), static_cast<std::size_t>(rows) * sizes_.back()};
 }
 
-void Mlp::forward_chunk(ChunkScratch& s, const float* row_x, int row_dim, int rows_per_group, Index first, Index n,
+void Mlp::forward_chunk(ChunkScratch& s, bool packed, const float* row_x, int row_dim, int rows_per_group, Index first, Index n,
                         int gemm_threads) {
   const int layers = static_cast<int>(sizes_.size()) - 1;
   const int widest = *std::max_element(sizes_.begin() + 1, sizes_.end());
-  // feature rows kLdPad floats longer than the chunk (see kLdPad)
-  const Index ld = n + kLdPad;
+  const Index ld = padded_ld(n);  // between feature rows
   grow(s.rows_t, static_cast<std::size_t>(row_dim) * ld);
   grow(s.a, static_cast<std::size_t>(widest) * ld);
   grow(s.b, static_cast<std::size_t>(widest) * ld);
@@ -374,16 +378,14 @@ void Mlp::forward_chunk(ChunkScratch& s, const float* row_x, int row_dim, int ro
     detail::Epilogue fused = e;
     fused.relu = act == Activation::relu;
     const detail::PreparedB b{in_t + c0, ld, false, k, c1 - c0};
-    if (use_panels_) {
+    if (packed) {
       detail::gemm(detail::prepared_a_in(panels_[static_cast<std::size_t>(l)], sizes_[l + 1], k), b, out + c0, ld,
                    fused, gemm_threads);
     } else {
       const float* w = params_.data() + w_offset_[l] + (l == 0 ? sizes_[0] - row_dim : 0);
       detail::gemm(sizes_[l + 1], w, sizes_[l], false, b, out + c0, ld, fused, gemm_threads);
     }
-    if (act != Activation::relu)
-      for (Index o = 0; o < sizes_[l + 1]; ++o)
-        apply_activation(act, {out + o * ld + c0, static_cast<std::size_t>(c1 - c0)});
+    if (act != Activation::relu) activate_rows(act, out + c0, sizes_[l + 1], c1 - c0, ld);
   };
 
   // first layer: y^T = group_pre[group]^T + W0[:, group_dim:] x^T, feature by feature.

@@ -96,16 +96,14 @@ class Mlp {
   };
   // floats between rows of layer l's values in acts_[l] (and of their delta)
   std::ptrdiff_t values_ld(int l) const;
-  // act on rows of `width` values, ld apart
-  static void activate_rows(Activation act, float* y, std::ptrdiff_t rows, std::ptrdiff_t width, std::ptrdiff_t ld);
   // grads of layer l's weights += delta_^T a (a: the layer's input, rows_ rows)
   void add_weight_gradient(int l, const float* a);
-  void forward_chunk(ChunkScratch& s, const float* row_x, int row_dim, int rows_per_group, std::ptrdiff_t first,
+  // one chunk of forward_grouped's rows; `packed`: panels_ hold this call's weights
+  void forward_chunk(ChunkScratch& s, bool packed, const float* row_x, int row_dim, int rows_per_group, std::ptrdiff_t first,
                      std::ptrdiff_t n, int gemm_threads);
 
   std::vector<float> group_pre_;               // forward_grouped: the shared part per group
   std::vector<std::vector<float>> panels_;     // forward_grouped: each layer's packed weights
-  bool use_panels_ = false;                    // forward_grouped: this call packed them
   std::vector<ChunkScratch> chunk_scratch_;    // forward_grouped: one per thread
   std::vector<float> infer_out_;               // forward_grouped result
   std::vector<float> gemm_ws_;                 // transposed weights for the matrix products
