@@ -143,6 +143,47 @@ TEST(Gemm, PreparedPanelsGiveTheSameBitsAsPackingOnTheFly) {
   EXPECT_EQ(direct, prepared);
 }
 
+TEST(Gemm, DotEpilogueSumsTheFinalRowsInOrderLikeAOneRowProduct) {
+  // c = relu(a b + row_bias) feeds a one-output layer: dot_out[j] += sum_i w[i] c(i, j).
+  // Folded into the stores, it must equal the separate 1 x m product over the stored c (to
+  // the bit with one k block of the AVX-512 kernel, whose one-row product sums in the same
+  // order), at any thread count, over k blocks and partial row blocks and panels, and with
+  // c left unwritten when only the dot is wanted.
+  for (Index m : {29, 256})
+    for (Index k : {6, 300})
+      for (bool store_c : {true, false}) {
+        Problem p(m, 45, k, false, false, 31);
+        const auto row_bias = random_values(static_cast<std::size_t>(m), 5);
+        const auto w = random_values(static_cast<std::size_t>(m), 6);
+        std::vector<float> storage, w_storage;
+        const auto b = d::prepare_b(p.k, p.n, p.b.data(), p.ldb, false, storage);
+        // the layer, then the one-output layer as a product of its own
+        std::vector<float> c = p.c, want(static_cast<std::size_t>(p.n), 0.0f);
+        d::gemm(p.m, p.a.data(), p.lda, false, b, c.data(), p.ldc,
+                Epilogue{.accumulate = false, .row_bias = row_bias.data(), .relu = true});
+        d::gemm(1, w.data(), m, false, d::prepare_b(m, p.n, c.data(), p.ldc, false, w_storage), want.data(), p.n,
+                Epilogue{.accumulate = false});
+        for (int threads : {1, 3}) {
+          std::vector<float> folded = p.c, dot(static_cast<std::size_t>(p.n), 0.0f);
+          d::gemm(p.m, p.a.data(), p.lda, false, b, folded.data(), p.ldc,
+                  Epilogue{.accumulate = false, .row_bias = row_bias.data(), .relu = true, .dot_weights = w.data(),
+                           .dot_out = dot.data(), .store_c = store_c},
+                  threads);
+          SCOPED_TRACE(::testing::Message() << m << " rows, k " << k << ", store_c " << store_c << ", " << threads
+                                            << " threads");
+#if defined(__AVX512F__)
+          EXPECT_EQ(dot, want);  // m <= 256: the separate product's k is one block
+#endif
+          for (Index j = 0; j < p.n; ++j) {
+            double s = 0;
+            for (Index i = 0; i < m; ++i) s += static_cast<double>(w[i]) * c[i * p.ldc + j];
+            ASSERT_NEAR(dot[j], s, 1e-4 * (1.0 + std::abs(s))) << "column " << j;
+          }
+          if (store_c) EXPECT_EQ(folded, c);
+        }
+      }
+}
+
 TEST(Gemm, ResultsAreBitIdenticalAtAnyThreadCount) {
   for (Index m : {1, 37, 300}) {
     Problem p(m, 130, 280, m % 2 == 1, true, 11);

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #pragma GCC diagnostic pop
 
+#include <cmath>
 #include <type_traits>
 
 namespace xplore::nn::detail {
@@ -43,7 +44,7 @@ bool is_gemv(Index m, Index n, bool ta, bool tb, Index lda, Index ldb, Index ldc
 }
 
 void apply_epilogue(const Epilogue& e, Index i0, Index rows, Index n, float* c_rows, Index ldc) {
-  if (!e.row_bias && !e.col_bias && !e.relu && !e.keep_positive) return;
+  if (!e.row_bias && !e.col_bias && !e.relu && !e.keep_positive && !e.dot_out) return;
   for (Index i = 0; i < rows; ++i)
     for (Index j = 0; j < n; ++j) {
       float x = c_rows[i * ldc + j];
@@ -52,6 +53,7 @@ void apply_epilogue(const Epilogue& e, Index i0, Index rows, Index n, float* c_r
       if (e.relu) x = x > 0.0f ? x : 0.0f;
       if (e.keep_positive && !(e.keep_positive[(i0 + i) * ldc + j] > 0.0f)) x = 0.0f;
       c_rows[i * ldc + j] = x;
+      if (e.dot_out) e.dot_out[j] = std::fma(e.dot_weights[i0 + i], x, e.dot_out[j]);
     }
 }
 

@@ -53,12 +53,21 @@ std::size_t prepared_b_floats(Index k, Index n, bool tb);
 // What happens to c: c = [c +] op(a) op(b) [+ row_bias[i]] [+ col_bias[j]], then ReLU when
 // asked, then zero wherever keep_positive (laid out like c, same ldc) is not > 0 (ReLU's
 // derivative in a backward pass). Without accumulate, c's old values are never read.
+//
+// With dot_out, the final c also feeds a one-output layer on top of it, c^T's rows being
+// that layer's inputs: dot_out[j] = fma(dot_weights[i], c(i, j), dot_out[j]) for i = 0, 1,
+// ... in order (one chain per column, as a separate 1 x m product would add them), so
+// the next layer never reads c back. Such a product runs on one thread. Without store_c,
+// c's final values may be left unwritten (the caller wants only the dot).
 struct Epilogue {
   bool accumulate = true;
   const float* row_bias = nullptr;  // m values
   const float* col_bias = nullptr;  // n values
   bool relu = false;
   const float* keep_positive = nullptr;
+  const float* dot_weights = nullptr;  // m values
+  float* dot_out = nullptr;            // n values, added to
+  bool store_c = true;
 };
 
 // c (m x n, leading dimension ldc) per the epilogue, everything row-major. Row blocks of c
@@ -81,8 +90,9 @@ std::size_t gemm_workspace(Index m, Index n, Index k, bool tb = true);
 bool is_gemv(Index m, Index n, bool ta, bool tb, Index lda, Index ldb, Index ldc);
 
 // The epilogue on rows [i0, i0 + rows) of c (c_rows points at row i0), every product
-// already added in: row and column biases, ReLU, the keep mask. Scalar; for the paths
-// that do not fuse it into their stores.
+// already added in: row and column biases, ReLU, the keep mask, the dot (rows taken in
+// order: call it on row ranges in increasing order). Scalar; for the paths that do not
+// fuse it into their stores.
 void apply_epilogue(const Epilogue& e, Index i0, Index rows, Index n, float* c_rows, Index ldc);
 
 }  // namespace xplore::nn::detail

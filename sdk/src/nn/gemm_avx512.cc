@@ -88,7 +88,10 @@ struct Store {
   const float* row_bias;
   const float* col_bias;
   bool relu;
-  const float* keep;  // at the call's first row and column, rows ldc apart
+  const float* keep;      // at the call's first row and column, rows ldc apart
+  const float* dot_w;     // at the call's first row (Epilogue::dot_weights)
+  float* dot;             // at the call's first column (Epilogue::dot_out)
+  bool store_c;
 };
 
 // Where a kernel call reads its MR rows of op(A) for k block [k0, k0 + kc): element (r, kk)
@@ -131,8 +134,11 @@ void kernel(Index kc, const float* a, Index a_step, const float* b, Index ldb, c
     if (!kRowMajor) a += a_step;
   }
   const __m512 zero = _mm512_setzero_ps();
-  __m512 cb[NV];
-  for (int v = 0; v < NV; ++v) cb[v] = store.col_bias ? load(store.col_bias, v) : zero;
+  __m512 cb[NV], dot[NV];
+  for (int v = 0; v < NV; ++v) {
+    cb[v] = store.col_bias ? load(store.col_bias, v) : zero;
+    dot[v] = store.dot ? load(store.dot, v) : zero;
+  }
 #pragma GCC unroll 12
   for (int r = 0; r < MR; ++r) {
     if (r >= rows) break;
@@ -144,9 +150,15 @@ void kernel(Index kc, const float* a, Index a_step, const float* b, Index ldb, c
       if (store.col_bias) y = _mm512_add_ps(y, cb[v]);
       if (store.relu) y = _mm512_max_ps(y, zero);
       if (store.keep) y = _mm512_maskz_mov_ps(_mm512_cmp_ps_mask(load(store.keep + r * ldc, v), zero, _CMP_GT_OQ), y);
+      if (store.dot) dot[v] = _mm512_fmadd_ps(_mm512_set1_ps(store.dot_w[r]), y, dot[v]);
+      if (!store.store_c) continue;
       if (kFull) _mm512_storeu_ps(row + v * kLanes, y);
       else _mm512_mask_storeu_ps(row + v * kLanes, m[v], y);
     }
+  }
+  for (int v = 0; v < NV && store.dot; ++v) {
+    if (kFull) _mm512_storeu_ps(store.dot + v * kLanes, dot[v]);
+    else _mm512_mask_storeu_ps(store.dot + v * kLanes, m[v], dot[v]);
   }
 }
 
@@ -179,7 +191,12 @@ void kernel_one_row(Index kc, const float* panel, const PreparedB& b, Index k0, 
       if (store.keep)
         y = _mm512_maskz_mov_ps(
             _mm512_cmp_ps_mask(_mm512_maskz_loadu_ps(mask[v], store.keep + j + v * kLanes), zero, _CMP_GT_OQ), y);
-      _mm512_mask_storeu_ps(out, mask[v], y);
+      if (store.dot) {
+        float* dot = store.dot + j + v * kLanes;
+        _mm512_mask_storeu_ps(dot, mask[v],
+                              _mm512_fmadd_ps(_mm512_set1_ps(store.dot_w[0]), y, _mm512_maskz_loadu_ps(mask[v], dot)));
+      }
+      if (store.store_c) _mm512_mask_storeu_ps(out, mask[v], y);
     }
   }
 }
@@ -201,6 +218,7 @@ void tile(Index kc, const APanel& a, const PreparedB& b, Index k0, Index j, floa
   const float* bj = b.data + k0 * b.ld + j;
   if (store.col_bias) store.col_bias += j;
   if (store.keep) store.keep += j;
+  if (store.dot) store.dot += j;
   const Index left = b.n - j;
   const __mmask16 m[2] = {lanes_mask(left), lanes_mask(std::max<Index>(0, left - kLanes))};
   if (left >= kNr) tile_rows<2, true>(kc, a, bj, b.ld, m, c + j, ldc, rows, store);
@@ -249,12 +267,19 @@ struct RowRanges {
         if (i0 >= tail) return APanel{own.data(), kMr, false};
         return ta ? APanel{a + k0 * lda + i0, lda, false} : APanel{a + i0 * lda + k0, lda, true};
       };
-      // biases once, on the first k block; ReLU and the mask once, on the last
+      // biases once, on the first k block; ReLU, the mask and the dot once, on the last,
+      // where c may go unwritten (earlier blocks keep their partial sums in it)
       const bool first = k0 == 0, last = k0 + kc == k;
+      const bool dot = last && epilogue.dot_out;
       auto store_of = [&](Index i0) {
-        return Store{!first || epilogue.accumulate, first && epilogue.row_bias ? epilogue.row_bias + i0 : nullptr,
-                     first ? epilogue.col_bias : nullptr, epilogue.relu && last,
-                     last && epilogue.keep_positive ? epilogue.keep_positive + i0 * ldc : nullptr};
+        return Store{!first || epilogue.accumulate,
+                     first && epilogue.row_bias ? epilogue.row_bias + i0 : nullptr,
+                     first ? epilogue.col_bias : nullptr,
+                     epilogue.relu && last,
+                     last && epilogue.keep_positive ? epilogue.keep_positive + i0 * ldc : nullptr,
+                     dot ? epilogue.dot_weights + i0 : nullptr,
+                     dot ? epilogue.dot_out : nullptr,
+                     !last || epilogue.store_c};
       };
       if (m == 1) {
         kernel_one_row(kc, panel_of(0).p, *b, k0, c, store_of(0));
@@ -285,6 +310,7 @@ void run_blocks(RowRanges& job, int threads) {
   // a microsecond; a layer with 6 inputs or 1 output is done sooner on one thread)
   const double macs = static_cast<double>(job.m) * static_cast<double>(job.b->n) * static_cast<double>(job.k);
   threads = std::min(threads, std::max(1, static_cast<int>(macs / kMinMacsPerThread)));
+  if (job.epilogue.dot_out) threads = 1;  // a dot takes the rows in order
   // a few parts per thread, so a thread that was descheduled holds the others up less
   const Index blocks = (job.m + kMr - 1) / kMr;
   const Index parts = threads <= 1 ? 1 : std::min<Index>(blocks, 4 * threads);

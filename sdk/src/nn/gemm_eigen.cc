@@ -128,7 +128,8 @@ void gemm(Index m, const float* a, Index lda, bool ta, const PreparedB& b, float
   if (m == 0 || b.n == 0) return;
   Slabs job{m, a, lda, ta, &b, c, ldc, epilogue, 0, 0, 0};
   if (b.k > 0) blocking_sizes(std::min(m, kRowsPerPart), b.n, b.k, job.kc, job.mc, job.nc);
-  parallel_for(threads, static_cast<int>((m + kRowsPerPart - 1) / kRowsPerPart), job);
+  // a dot takes the rows in order
+  parallel_for(epilogue.dot_out ? 1 : threads, static_cast<int>((m + kRowsPerPart - 1) / kRowsPerPart), job);
 }
 
 void gemm(const PreparedA& a, const PreparedB& b, float* c, Index ldc, const Epilogue& epilogue, int threads) {

@@ -39,6 +39,9 @@ Index padded_ld(Index width) { return width % 64 == 0 ? width + kLdPad : width; 
 // transposed weight-gradient product
 constexpr Index kPanelColumns = 32;
 constexpr Index kNarrowInput = kPanelColumns;
+// forward_grouped takes its first two layers a panel of candidates at a time: the slice's
+// first-layer outputs (32 KiB for 256 features) stay in L1 between the two products
+constexpr Index kSliceColumns = kPanelColumns;
 
 using detail::gemm_add;
 using detail::grow;
@@ -360,61 +363,102 @@ void Mlp::forward_chunk(ChunkScratch& s, bool packed, const float* row_x, int ro
                         int gemm_threads) {
   const int layers = static_cast<int>(sizes_.size()) - 1;
   const int widest = *std::max_element(sizes_.begin() + 1, sizes_.end());
+  const Index h = sizes_[1];
   const Index ld = padded_ld(n);  // between feature rows
   grow(s.rows_t, static_cast<std::size_t>(row_dim) * ld);
   grow(s.a, static_cast<std::size_t>(widest) * ld);
   grow(s.b, static_cast<std::size_t>(widest) * ld);
+  grow(s.slice, static_cast<std::size_t>(h) * kSliceColumns);
 
   // the chunk's row inputs, one feature per row
   const float* x = row_x + first * row_dim;
   for (Index r = 0; r < n; ++r)
     for (int j = 0; j < row_dim; ++j) s.rows_t[j * ld + r] = x[r * row_dim + j];
 
-  // the product of layer l into `out` for the chunk's columns [c0, c1), with activation
-  auto activate = [&](int l, float* out, const detail::Epilogue& e, Index c0, Index c1) {
+  // layer l's product for `cols` candidates, from `in` (its inputs' rows ld_in apart) into
+  // `out` (rows ld_out apart), with its activation, on `threads` threads
+  auto product = [&](int l, const float* in, Index ld_in, float* out, Index ld_out, detail::Epilogue e, Index cols,
+                     int threads) {
     const Activation act = l + 1 == layers ? output_ : hidden_;
     const Index k = l == 0 ? row_dim : sizes_[l];
-    const float* in_t = l == 0 ? s.rows_t.data() : (out == s.a.data() ? s.b.data() : s.a.data());
-    detail::Epilogue fused = e;
-    fused.relu = act == Activation::relu;
-    const detail::PreparedB b{in_t + c0, ld, false, k, c1 - c0};
+    e.relu = act == Activation::relu;
+    const detail::PreparedB b{in, ld_in, false, k, cols};
     if (packed) {
-      detail::gemm(detail::prepared_a_in(panels_[static_cast<std::size_t>(l)], sizes_[l + 1], k), b, out + c0, ld,
-                   fused, gemm_threads);
+      detail::gemm(detail::prepared_a_in(panels_[static_cast<std::size_t>(l)], sizes_[l + 1], k), b, out, ld_out, e,
+                   threads);
     } else {
       const float* w = params_.data() + w_offset_[l] + (l == 0 ? sizes_[0] - row_dim : 0);
-      detail::gemm(sizes_[l + 1], w, sizes_[l], false, b, out + c0, ld, fused, gemm_threads);
+      detail::gemm(sizes_[l + 1], w, sizes_[l], false, b, out, ld_out, e, threads);
     }
-    if (act != Activation::relu) activate_rows(act, out + c0, sizes_[l + 1], c1 - c0, ld);
+    if (act != Activation::relu && e.store_c) activate_rows(act, out, sizes_[l + 1], cols, ld_out);
   };
 
-  // first layer: y^T = group_pre[group]^T + W0[:, group_dim:] x^T, feature by feature.
-  // A group as wide as a 32-column panel gets its shared part as its own product's row
-  // bias; narrower groups' shared parts are written first and the product added to them
-  // (the same sums either way, without a pass over the chunk's outputs)
-  const Index h = sizes_[1];
-  float* y = s.a.data();
-  const bool per_group = rows_per_group >= kPanelColumns && row_dim > 0;
-  for (Index r0 = 0; r0 < n;) {
-    const Index group = (first + r0) / rows_per_group;
-    const Index r1 = std::min(n, (group + 1) * rows_per_group - first);
-    const float* pre = group_pre_.data() + group * h;
-    if (per_group) activate(0, y, detail::Epilogue{.accumulate = false, .row_bias = pre}, r0, r1);
-    else
-      for (Index o = 0; o < h; ++o) std::fill(y + o * ld + r0, y + o * ld + r1, pre[o]);
-    r0 = r1;
-  }
-  if (!per_group) activate(0, y, detail::Epilogue{.accumulate = true}, 0, n);
+  // A last layer with one output (a critic's) on a ReLU or linear layer is folded into that
+  // layer's stores: each candidate's value is summed as the layer's outputs are made, in
+  // the order a product of its own would sum them, and those outputs are never stored
+  const Index out_dim = sizes_.back();
+  float* out_rows = infer_out_.data() + first * out_dim;
+  const bool fold = layers >= 3 && out_dim == 1 && (hidden_ == Activation::relu || hidden_ == Activation::identity);
+  auto folded = [&](int l, detail::Epilogue e, Index c0, Index c1) {
+    if (!fold || l != layers - 2) return e;
+    std::fill(out_rows + c0, out_rows + c1, 0.0f);
+    e.dot_weights = params_.data() + w_offset_[layers - 1];
+    e.dot_out = out_rows + c0;
+    e.store_c = false;
+    return e;
+  };
 
-  // the rest of the network, ping-ponging between the two buffers
-  for (int l = 1; l < layers; ++l) {
+  // Layers 0 and 1 a slice of candidates at a time, the slices shared among the threads: a
+  // slice's first-layer outputs stay in L1 for layer 1 instead of going out to the chunk's
+  // buffer and back. A group as wide as a 32-column panel gets its shared part as its own
+  // layer-0 product's row bias, so a slice never spans two of them; narrower groups' shared
+  // parts are written first and the product added to them (the same sums either way).
+  const bool per_group = rows_per_group >= kPanelColumns && row_dim > 0;
+  s.slice_starts.clear();
+  for (Index c0 = 0; c0 < n;) {
+    s.slice_starts.push_back(c0);
+    const Index group_end = (first + c0) / rows_per_group * rows_per_group + rows_per_group - first;
+    c0 = std::min({n, c0 + kSliceColumns, per_group ? group_end : n});
+  }
+  s.slice_starts.push_back(n);
+  const Index ld0 = layers >= 2 ? kSliceColumns : ld;
+  grow(s.slice, static_cast<std::size_t>(h * kSliceColumns * gemm_threads));
+  auto run_slice = [&](int i, int worker) {
+    const Index c0 = s.slice_starts[static_cast<std::size_t>(i)], c1 = s.slice_starts[static_cast<std::size_t>(i) + 1];
+    float* y0 = layers >= 2 ? s.slice.data() + worker * h * kSliceColumns : s.a.data() + c0;
+    if (per_group) {
+      const float* pre = group_pre_.data() + (first + c0) / rows_per_group * h;
+      product(0, s.rows_t.data() + c0, ld, y0, ld0, detail::Epilogue{.accumulate = false, .row_bias = pre}, c1 - c0, 1);
+    } else {
+      for (Index c = c0; c < c1; ++c) {
+        const float* pre = group_pre_.data() + (first + c) / rows_per_group * h;
+        for (Index o = 0; o < h; ++o) y0[o * ld0 + c - c0] = pre[o];
+      }
+      product(0, s.rows_t.data() + c0, ld, y0, ld0, detail::Epilogue{.accumulate = true}, c1 - c0, 1);
+    }
+    if (layers >= 2) {
+      const detail::Epilogue e{.accumulate = false, .row_bias = params_.data() + b_offset_[1]};
+      product(1, y0, ld0, s.b.data() + c0, ld, folded(1, e, c0, c1), c1 - c0, 1);
+    }
+  };
+  detail::parallel_for(gemm_threads, static_cast<int>(s.slice_starts.size()) - 1, run_slice);
+
+  // the rest of the network over the whole chunk, ping-ponging between the two buffers
+  float* y = layers >= 2 ? s.b.data() : s.a.data();
+  for (int l = 2; l < layers - (fold ? 1 : 0); ++l) {
+    float* in = y;
     y = y == s.a.data() ? s.b.data() : s.a.data();
-    activate(l, y, detail::Epilogue{.accumulate = false, .row_bias = params_.data() + b_offset_[l]}, 0, n);
+    const detail::Epilogue e{.accumulate = false, .row_bias = params_.data() + b_offset_[l]};
+    product(l, in, ld, y, ld, folded(l, e, 0, n), n, gemm_threads);
+  }
+  if (fold) {
+    const float b = params_.data()[b_offset_[layers - 1]];
+    for (Index r = 0; r < n; ++r) out_rows[r] += b;
+    apply_activation(output_, {out_rows, static_cast<std::size_t>(n)});
+    return;
   }
 
   // back to one row per candidate
-  const Index out_dim = sizes_.back();
-  float* out_rows = infer_out_.data() + first * out_dim;
   for (Index o = 0; o < out_dim; ++o)
     for (Index r = 0; r < n; ++r) out_rows[r * out_dim + o] = y[o * ld + r];
 }

@@ -92,7 +92,8 @@ class Mlp {
   // forward_grouped's scratch of one thread: a chunk's inputs and layer outputs, one
   // feature per row (features x chunk rows)
   struct ChunkScratch {
-    std::vector<float> rows_t, a, b;
+    std::vector<float> rows_t, a, b, slice;  // slice: per thread, one slice's first-layer outputs
+    std::vector<std::ptrdiff_t> slice_starts;
   };
   // floats between rows of layer l's values in acts_[l] (and of their delta)
   std::ptrdiff_t values_ld(int l) const;
