@@ -104,6 +104,54 @@ struct APanel {
   bool row_major;
 };
 
+// The epilogue of a kernel call on its sums acc[v][r] (rows [0, live) of c; kAllRows:
+// live == MR), one step at a time over the whole tile in registers, so each of the
+// store's options is tested once per call rather than once per vector. Every value goes
+// through the same operations in the same order as in one pass: [+ c] [+ row bias]
+// [+ column bias] [ReLU] [keep mask] [into the dot, rows in order], then the store.
+template <int MR, int NV, bool kFull, bool kAllRows>
+[[gnu::always_inline]] inline void finish(__m512 (&acc)[NV][MR], float* c, Index ldc, int live, const __mmask16* m,
+                                          const Store& store) {
+  auto load = [&](const float* p, int v) {
+    return kFull ? _mm512_loadu_ps(p + v * kLanes) : _mm512_maskz_loadu_ps(m[v], p + v * kLanes);
+  };
+  auto each = [&](auto&& step) {
+#pragma GCC unroll 12
+    for (int r = 0; r < MR; ++r)
+      if (kAllRows || r < live)
+        for (int v = 0; v < NV; ++v) step(r, v);
+  };
+  const __m512 zero = _mm512_setzero_ps();
+  if (store.load_c) each([&](int r, int v) { acc[v][r] = _mm512_add_ps(acc[v][r], load(c + r * ldc, v)); });
+  if (store.row_bias)
+    each([&](int r, int v) { acc[v][r] = _mm512_add_ps(acc[v][r], _mm512_set1_ps(store.row_bias[r])); });
+  if (store.col_bias) {
+    __m512 cb[NV];
+    for (int v = 0; v < NV; ++v) cb[v] = load(store.col_bias, v);
+    each([&](int r, int v) { acc[v][r] = _mm512_add_ps(acc[v][r], cb[v]); });
+  }
+  if (store.relu) each([&](int r, int v) { acc[v][r] = _mm512_max_ps(acc[v][r], zero); });
+  if (store.keep)
+    each([&](int r, int v) {
+      const __mmask16 positive = _mm512_cmp_ps_mask(load(store.keep + r * ldc, v), zero, _CMP_GT_OQ);
+      acc[v][r] = _mm512_maskz_mov_ps(positive, acc[v][r]);
+    });
+  if (store.dot) {
+    __m512 dot[NV];
+    for (int v = 0; v < NV; ++v) dot[v] = load(store.dot, v);
+    each([&](int r, int v) { dot[v] = _mm512_fmadd_ps(_mm512_set1_ps(store.dot_w[r]), acc[v][r], dot[v]); });
+    for (int v = 0; v < NV; ++v) {
+      if (kFull) _mm512_storeu_ps(store.dot + v * kLanes, dot[v]);
+      else _mm512_mask_storeu_ps(store.dot + v * kLanes, m[v], dot[v]);
+    }
+  }
+  if (!store.store_c) return;
+  each([&](int r, int v) {
+    if (kFull) _mm512_storeu_ps(c + r * ldc + v * kLanes, acc[v][r]);
+    else _mm512_mask_storeu_ps(c + r * ldc + v * kLanes, m[v], acc[v][r]);
+  });
+}
+
 // c[0..MR) x [0..16 NV) = [c +] op(A) rows (MR x kc) * b (kc x 16 NV at stride ldb)
 // [+ biases], ReLU, keep mask; only `rows` rows of c are written; kFull: all 16 NV columns
 // are there (else masks m[0..NV) say which). NV = 2 is the 12 x 32 tile; NV = 1 serves a
@@ -133,33 +181,8 @@ void kernel(Index kc, const float* a, Index a_step, const float* b, Index ldb, c
     b += ldb;
     if (!kRowMajor) a += a_step;
   }
-  const __m512 zero = _mm512_setzero_ps();
-  __m512 cb[NV], dot[NV];
-  for (int v = 0; v < NV; ++v) {
-    cb[v] = store.col_bias ? load(store.col_bias, v) : zero;
-    dot[v] = store.dot ? load(store.dot, v) : zero;
-  }
-#pragma GCC unroll 12
-  for (int r = 0; r < MR; ++r) {
-    if (r >= rows) break;
-    float* row = c + r * ldc;
-    for (int v = 0; v < NV; ++v) {
-      __m512 y = acc[v][r];
-      if (store.load_c) y = _mm512_add_ps(y, load(row, v));
-      if (store.row_bias) y = _mm512_add_ps(y, _mm512_set1_ps(store.row_bias[r]));
-      if (store.col_bias) y = _mm512_add_ps(y, cb[v]);
-      if (store.relu) y = _mm512_max_ps(y, zero);
-      if (store.keep) y = _mm512_maskz_mov_ps(_mm512_cmp_ps_mask(load(store.keep + r * ldc, v), zero, _CMP_GT_OQ), y);
-      if (store.dot) dot[v] = _mm512_fmadd_ps(_mm512_set1_ps(store.dot_w[r]), y, dot[v]);
-      if (!store.store_c) continue;
-      if (kFull) _mm512_storeu_ps(row + v * kLanes, y);
-      else _mm512_mask_storeu_ps(row + v * kLanes, m[v], y);
-    }
-  }
-  for (int v = 0; v < NV && store.dot; ++v) {
-    if (kFull) _mm512_storeu_ps(store.dot + v * kLanes, dot[v]);
-    else _mm512_mask_storeu_ps(store.dot + v * kLanes, m[v], dot[v]);
-  }
+  if (rows >= MR) finish<MR, NV, kFull, true>(acc, c, ldc, MR, m, store);
+  else finish<MR, NV, kFull, false>(acc, c, ldc, static_cast<int>(rows), m, store);
 }
 
 // One row of c (a layer with one output, as c^T): c[0, n) = [c +] a[0, kc) (a panel's
