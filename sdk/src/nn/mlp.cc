@@ -322,48 +322,59 @@ std::span<const float> Mlp::forward_grouped(const float* group_x, int groups, in
   grow(infer_out_, static_cast<std::size_t>(rows) * sizes_.back());
   if (rows == 0) return {infer_out_.data(), 0};
 
-  // first layer, shared part once per group: group_pre = b0 + group_x W0[:, :group_dim]^T
-  const Index h = sizes_[1];
-  const float* w0 = params_.data() + w_offset_[0];
-  grow(group_pre_, static_cast<std::size_t>(groups) * h);
-  fill_rows(group_pre_.data(), groups, params_.data() + b_offset_[0], h, h);
-  gemm_add(groups, h, group_dim, group_x, group_dim, false, w0, in, true, group_pre_.data(), h,
-           gemm_ws_);
-
-  // the rows go through the network a chunk at a time; with several chunks, every
-  // layer's weights are packed once for all of them (layer 0's row part, then W1, W2, ...),
-  // while one chunk (CEM acting on one state) reads them in place: packing would cost more
-  // than it saves there
+  // The rows go through the network a chunk at a time, the chunks shared among the
+  // threads (or, when there are fewer chunks than threads, each chunk's products are). With
+  // several chunks each thread packs every layer's weights once for all of its chunks (layer
+  // 0's row part, then W1, W2, ...), in its own copy: no serial packing, and no thread reads
+  // panels from another core's cache. One chunk (CEM acting on one state) reads them in
+  // place: packing would cost more than it saves there.
   const Index chunk = std::min<Index>(rows, kGroupedChunk);
   const int chunks = static_cast<int>((rows + chunk - 1) / chunk);
   const bool packed = chunks > 1;
-  panels_.resize(static_cast<std::size_t>(layers));
-  for (int l = 0; l < layers && packed; ++l) {
-    const Index lin = l == 0 ? row_dim : sizes_[l];
-    const float* w = params_.data() + w_offset_[l] + (l == 0 ? group_dim : 0);
-    detail::prepare_a(sizes_[l + 1], lin, w, sizes_[l], false, panels_[static_cast<std::size_t>(l)]);
-  }
-
-  // chunks keep the layer outputs in cache however many candidates there are; they are
-  // shared among the threads, or, when there are fewer chunks than threads, each chunk's
-  // products are
   const int workers = std::min(threads_, chunks);
   if (chunk_scratch_.size() < static_cast<std::size_t>(workers)) chunk_scratch_.resize(static_cast<std::size_t>(workers));
+  for (ChunkScratch& s : chunk_scratch_) s.prepared = false;
   const int gemm_threads = workers == 1 ? threads_ : 1;
   auto run_chunk = [&](int c, int worker) {
+    ChunkScratch& s = chunk_scratch_[static_cast<std::size_t>(worker)];
+    if (!s.prepared) {
+      // W0's group part transposed for the groups' shared part, and the packed panels
+      const auto w0 = detail::prepare_b(group_dim, sizes_[1], params_.data() + w_offset_[0], in, true, s.gemm_ws);
+      s.w0_group = w0.data;
+      s.w0_group_ld = w0.ld;
+      s.w0_group_transposed = w0.transposed;
+      s.panels.resize(static_cast<std::size_t>(layers));
+      for (int l = 0; l < layers && packed; ++l) {
+        const Index lin = l == 0 ? row_dim : sizes_[l];
+        const float* w = params_.data() + w_offset_[l] + (l == 0 ? group_dim : 0);
+        detail::prepare_a(sizes_[l + 1], lin, w, sizes_[l], false, s.panels[static_cast<std::size_t>(l)]);
+      }
+      s.prepared = true;
+    }
     const Index first = static_cast<Index>(c) * chunk;
-    forward_chunk(chunk_scratch_[static_cast<std::size_t>(worker)], packed, row_x, row_dim, rows_per_group, first,
-                  std::min(chunk, rows - first), gemm_threads);
+    forward_chunk(s, packed, group_x, group_dim, row_x, rows_per_group, first, std::min(chunk, rows - first),
+                  gemm_threads);
   };
   detail::parallel_for(workers, chunks, run_chunk);
   return {infer_out_.data(), static_cast<std::size_t>(rows) * sizes_.back()};
 }
 
-void Mlp::forward_chunk(ChunkScratch& s, bool packed, const float* row_x, int row_dim, int rows_per_group, Index first, Index n,
-                        int gemm_threads) {
+void Mlp::forward_chunk(ChunkScratch& s, bool packed, const float* group_x, int group_dim, const float* row_x,
+                        int rows_per_group, Index first, Index n, int gemm_threads) {
   const int layers = static_cast<int>(sizes_.size()) - 1;
   const int widest = *std::max_element(sizes_.begin() + 1, sizes_.end());
+  const int row_dim = sizes_[0] - group_dim;
   const Index h = sizes_[1];
+
+  // the shared first-layer part of the groups the chunk's rows belong to, once per group:
+  // group_pre = group_x W0[:, :group_dim]^T + b0 (a group's row has the same sums whichever
+  // chunk computes it, with however many other groups)
+  const Index g_first = first / rows_per_group, g_count = (first + n - 1) / rows_per_group - g_first + 1;
+  grow(s.group_pre, static_cast<std::size_t>(g_count * h));
+  const detail::PreparedB w0_group{s.w0_group, s.w0_group_ld, s.w0_group_transposed, group_dim, h};
+  detail::gemm(g_count, group_x + g_first * group_dim, group_dim, false, w0_group, s.group_pre.data(), h,
+               detail::Epilogue{.accumulate = false, .col_bias = params_.data() + b_offset_[0]});
+  auto group_pre = [&](Index c) { return s.group_pre.data() + ((first + c) / rows_per_group - g_first) * h; };
   const Index ld = padded_ld(n);  // between feature rows
   grow(s.rows_t, static_cast<std::size_t>(row_dim) * ld);
   grow(s.a, static_cast<std::size_t>(widest) * ld);
@@ -384,7 +395,7 @@ void Mlp::forward_chunk(ChunkScratch& s, bool packed, const float* row_x, int ro
     e.relu = act == Activation::relu;
     const detail::PreparedB b{in, ld_in, false, k, cols};
     if (packed) {
-      detail::gemm(detail::prepared_a_in(panels_[static_cast<std::size_t>(l)], sizes_[l + 1], k), b, out, ld_out, e,
+      detail::gemm(detail::prepared_a_in(s.panels[static_cast<std::size_t>(l)], sizes_[l + 1], k), b, out, ld_out, e,
                    threads);
     } else {
       const float* w = params_.data() + w_offset_[l] + (l == 0 ? sizes_[0] - row_dim : 0);
@@ -399,11 +410,15 @@ void Mlp::forward_chunk(ChunkScratch& s, bool packed, const float* row_x, int ro
   const Index out_dim = sizes_.back();
   float* out_rows = infer_out_.data() + first * out_dim;
   const bool fold = layers >= 3 && out_dim == 1 && (hidden_ == Activation::relu || hidden_ == Activation::identity);
+  // the sums go to a 64-byte aligned buffer of this chunk's, so threads summing neighbouring
+  // slices or chunks never write to one cache line
+  grow(s.dot, static_cast<std::size_t>(n + kLdPad));
+  float* dot = s.dot.data() + (-(reinterpret_cast<std::uintptr_t>(s.dot.data()) / sizeof(float)) & (kLdPad - 1));
   auto folded = [&](int l, detail::Epilogue e, Index c0, Index c1) {
     if (!fold || l != layers - 2) return e;
-    std::fill(out_rows + c0, out_rows + c1, 0.0f);
+    std::fill(dot + c0, dot + c1, 0.0f);
     e.dot_weights = params_.data() + w_offset_[layers - 1];
-    e.dot_out = out_rows + c0;
+    e.dot_out = dot + c0;
     e.store_c = false;
     return e;
   };
@@ -427,11 +442,11 @@ void Mlp::forward_chunk(ChunkScratch& s, bool packed, const float* row_x, int ro
     const Index c0 = s.slice_starts[static_cast<std::size_t>(i)], c1 = s.slice_starts[static_cast<std::size_t>(i) + 1];
     float* y0 = layers >= 2 ? s.slice.data() + worker * h * kSliceColumns : s.a.data() + c0;
     if (per_group) {
-      const float* pre = group_pre_.data() + (first + c0) / rows_per_group * h;
+      const float* pre = group_pre(c0);
       product(0, s.rows_t.data() + c0, ld, y0, ld0, detail::Epilogue{.accumulate = false, .row_bias = pre}, c1 - c0, 1);
     } else {
       for (Index c = c0; c < c1; ++c) {
-        const float* pre = group_pre_.data() + (first + c) / rows_per_group * h;
+        const float* pre = group_pre(c);
         for (Index o = 0; o < h; ++o) y0[o * ld0 + c - c0] = pre[o];
       }
       product(0, s.rows_t.data() + c0, ld, y0, ld0, detail::Epilogue{.accumulate = true}, c1 - c0, 1);
@@ -453,7 +468,7 @@ void Mlp::forward_chunk(ChunkScratch& s, bool packed, const float* row_x, int ro
   }
   if (fold) {
     const float b = params_.data()[b_offset_[layers - 1]];
-    for (Index r = 0; r < n; ++r) out_rows[r] += b;
+    for (Index r = 0; r < n; ++r) out_rows[r] = dot[r] + b;
     apply_activation(output_, {out_rows, static_cast<std::size_t>(n)});
     return;
   }

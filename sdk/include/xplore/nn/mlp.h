@@ -92,19 +92,27 @@ class Mlp {
   // forward_grouped's scratch of one thread: a chunk's inputs and layer outputs, one
   // feature per row (features x chunk rows)
   struct ChunkScratch {
-    std::vector<float> rows_t, a, b, slice;  // slice: per thread, one slice's first-layer outputs
+    std::vector<float> rows_t, a, b, dot;
+    std::vector<float> slice;      // per thread, one slice's first-layer outputs
     std::vector<std::ptrdiff_t> slice_starts;
+    std::vector<float> group_pre;  // the chunk's groups' shared first-layer part
+    // this thread's copy of this call's weights, made ready for its products: W0's group
+    // part (transposed, in gemm_ws) and, with several chunks, each layer's packed panels
+    std::vector<float> gemm_ws;
+    const float* w0_group = nullptr;  // a PreparedB's data, ld and layout
+    std::ptrdiff_t w0_group_ld = 0;
+    bool w0_group_transposed = false;
+    std::vector<std::vector<float>> panels;
+    bool prepared = false;
   };
   // floats between rows of layer l's values in acts_[l] (and of their delta)
   std::ptrdiff_t values_ld(int l) const;
   // grads of layer l's weights += delta_^T a (a: the layer's input, rows_ rows)
   void add_weight_gradient(int l, const float* a);
-  // one chunk of forward_grouped's rows; `packed`: panels_ hold this call's weights
-  void forward_chunk(ChunkScratch& s, bool packed, const float* row_x, int row_dim, int rows_per_group, std::ptrdiff_t first,
-                     std::ptrdiff_t n, int gemm_threads);
+  // one chunk of forward_grouped's rows; `packed`: s.panels hold this call's weights
+  void forward_chunk(ChunkScratch& s, bool packed, const float* group_x, int group_dim, const float* row_x,
+                     int rows_per_group, std::ptrdiff_t first, std::ptrdiff_t n, int gemm_threads);
 
-  std::vector<float> group_pre_;               // forward_grouped: the shared part per group
-  std::vector<std::vector<float>> panels_;     // forward_grouped: each layer's packed weights
   std::vector<ChunkScratch> chunk_scratch_;    // forward_grouped: one per thread
   std::vector<float> infer_out_;               // forward_grouped result
   std::vector<float> gemm_ws_;                 // transposed weights for the matrix products
