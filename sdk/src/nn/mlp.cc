@@ -97,6 +97,22 @@ void multiply_derivative_rows(Activation act, float* delta, const float* y, Inde
     multiply_derivative(act, delta + r * ld, y + r * ld, static_cast<std::size_t>(width));
 }
 
+// sums[j] += x(0, j) + x(1, j) + ... in row order, for `cols` columns of rows ld apart:
+// 64 columns at a time held in a local block, so the rows stream past it once
+void add_column_sums(float* __restrict sums, const float* __restrict x, Index rows, Index cols, Index ld) {
+  constexpr Index kColumns = 64;
+  for (Index j0 = 0; j0 < cols; j0 += kColumns) {
+    const Index width = std::min(kColumns, cols - j0);
+    float block[kColumns];
+    std::copy_n(sums + j0, width, block);
+    for (Index r = 0; r < rows; ++r) {
+      const float* row = x + r * ld + j0;
+      for (Index j = 0; j < width; ++j) block[j] += row[j];
+    }
+    std::copy_n(block, width, sums + j0);
+  }
+}
+
 std::string shape_text(const std::vector<std::uint64_t>& sizes) {
   std::string text;
   for (std::size_t i = 0; i < sizes.size(); ++i) {
@@ -254,11 +270,7 @@ void Mlp::backward(const float* dy, float* dx) {
 
     // dW += delta^T a; db += column sums of delta
     add_weight_gradient(l, a);
-    float* db = grads_.data() + b_offset_[l];
-    for (Index r = 0; r < rows; ++r) {
-      const float* d = delta_.data() + r * ldd;
-      for (Index o = 0; o < out; ++o) db[o] += d[o];
-    }
+    add_column_sums(grads_.data() + b_offset_[l], delta_.data(), rows, out, ldd);
 
     // delta of the layer below = (delta W) * f'(its output), rows lda apart like its output
     if (l > 0) {
