@@ -235,6 +235,38 @@ TEST(Mlp, ForwardGroupedEqualsForwardOnConcatenatedInputs) {
   // several chunks of rows, with chunk edges inside a group
   check_grouped({7, 32, 32, 2}, Activation::relu, Activation::identity, 4, 5, 100);
   check_grouped({4, 3}, Activation::relu, Activation::identity, 1, 3, 150);
+  // one output folded into the last hidden layer's stores: after three hidden layers, over
+  // a linear hidden layer, and with a squashed output
+  check_grouped({7, 32, 40, 24, 1}, Activation::relu, Activation::identity, 4, 5, 100);
+  check_grouped({7, 32, 32, 1}, Activation::identity, Activation::tanh, 4, 3, 70);
+}
+
+// forward_grouped's chunks, slices and the threads that take them change no bit: one
+// chunk with its slices shared (CEM acting), many chunks, a chunk of one group, groups
+// narrower than a slice, a folded output and a deeper network
+TEST(Mlp, ForwardGroupedGivesTheSameBitsAtAnyThreadCount) {
+  struct Case {
+    std::vector<int> sizes;
+    Activation hidden;
+    int groups, rows_per_group;
+  };
+  for (const Case& c : {Case{{23, 256, 256, 1}, Activation::relu, 1, 64}, Case{{23, 256, 256, 1}, Activation::relu, 40, 64},
+                        Case{{23, 64, 64, 1}, Activation::relu, 3, 100}, Case{{23, 48, 48, 1}, Activation::tanh, 60, 7},
+                        Case{{23, 32, 40, 24, 2}, Activation::relu, 9, 50}}) {
+    Mlp net(c.sizes, c.hidden);
+    Rng rng(31);
+    net.init(rng);
+    const std::vector<float> gx = random_vector(static_cast<std::size_t>(c.groups) * 17, rng);
+    const std::vector<float> rx = random_vector(static_cast<std::size_t>(c.groups) * c.rows_per_group * 6, rng);
+    std::vector<float> one;
+    for (int threads : {1, 2, 3}) {
+      net.set_threads(threads);
+      const auto y = net.forward_grouped(gx.data(), c.groups, 17, rx.data(), c.rows_per_group);
+      if (threads == 1) one.assign(y.begin(), y.end());
+      else EXPECT_TRUE(std::equal(y.begin(), y.end(), one.begin(), one.end()))
+          << c.groups << " groups of " << c.rows_per_group << " at " << threads << " threads";
+    }
+  }
 }
 
 // forward_grouped keeps nothing of the weights between calls: one chunk reads them in
