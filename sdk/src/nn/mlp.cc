@@ -391,7 +391,6 @@ void Mlp::forward_chunk(ChunkScratch& s, bool packed, const float* group_x, int 
   grow(s.rows_t, static_cast<std::size_t>(row_dim) * ld);
   grow(s.a, static_cast<std::size_t>(widest) * ld);
   grow(s.b, static_cast<std::size_t>(widest) * ld);
-  grow(s.slice, static_cast<std::size_t>(h) * kSliceColumns);
 
   // the chunk's row inputs, one feature per row
   const float* x = row_x + first * row_dim;
