@@ -475,6 +475,30 @@ TEST(NoAllocation, WarmLayersOptimisersCemAndStatsAllocateNothing) {
   g_counting = false;
   EXPECT_EQ(g_allocs.load(), 0);
 }
+
+TEST(NoAllocation, WarmGroupedForwardAllocatesNothingWhicheverThreadTakesWhichChunk) {
+  // 2 and 3 threads share the chunks of 10 groups of 100 candidates (chunks of 256 rows
+  // cut through groups, so a chunk holds 3 or 4 of them) and 64 groups of 32: the pool
+  // hands the chunks out as the threads come, so each call can give a thread a chunk of
+  // another shape than before, and one warm-up call must have sized every thread's scratch
+  Mlp critic({23, 256, 256, 1}, Activation::relu);
+  Rng rng(6);
+  critic.init(rng);
+  const std::vector<float> states = random_vector(64 * 17, rng), actions = random_vector(64 * 32 * 6, rng);
+  for (int threads : {2, 3}) {
+    critic.set_threads(threads);
+    auto work = [&] {
+      critic.forward_grouped(states.data(), 10, 17, actions.data(), 100);
+      critic.forward_grouped(states.data(), 64, 17, actions.data(), 32);
+    };
+    work();
+    g_allocs = 0;
+    g_counting = true;
+    for (int call = 0; call < 300; ++call) work();
+    g_counting = false;
+    EXPECT_EQ(g_allocs.load(), 0) << threads << " threads";
+  }
+}
 #endif
 
 }  // namespace

@@ -56,8 +56,9 @@ std::size_t prepared_b_floats(Index k, Index n, bool tb);
 //
 // With dot_out, the final c also feeds a one-output layer on top of it, c^T's rows being
 // that layer's inputs: dot_out[j] = fma(dot_weights[i], c(i, j), dot_out[j]) for i = 0, 1,
-// ... in order (one chain per column, as a separate 1 x m product would add them), so
-// the next layer never reads c back. Such a product runs on one thread. Without store_c,
+// ... in order (one chain per column over all m rows: with AVX-512 the same sums as a
+// separate 1 x m product for m <= 256, its one k block), so the next layer never reads c
+// back. Such a product runs on one thread. Without store_c,
 // c's final values may be left unwritten (the caller wants only the dot).
 struct Epilogue {
   bool accumulate = true;

@@ -153,8 +153,9 @@ template <int MR, int NV, bool kFull, bool kAllRows>
 }
 
 // c[0..MR) x [0..16 NV) = [c +] op(A) rows (MR x kc) * b (kc x 16 NV at stride ldb)
-// [+ biases], ReLU, keep mask; only `rows` rows of c are written; kFull: all 16 NV columns
-// are there (else masks m[0..NV) say which). NV = 2 is the 12 x 32 tile; NV = 1 serves a
+// [+ biases], ReLU, keep mask, into the dot (see finish); only `rows` rows of c are
+// written, and none without store_c; kFull: all 16 NV columns are there (else masks
+// m[0..NV) say which). NV = 2 is the 12 x 32 tile; NV = 1 serves a
 // last panel of at most 16 columns without computing a wasted second half.
 template <int MR, int NV, bool kFull, bool kRowMajor>
 void kernel(Index kc, const float* a, Index a_step, const float* b, Index ldb, const __mmask16* m, float* c,
@@ -282,7 +283,7 @@ struct RowRanges {
     for (Index k0 = 0; k0 < k; k0 += kKc) {
       const Index kc = std::min(kKc, k - k0);
       if (!panels && i_end > tail) {
-        grow(own, static_cast<std::size_t>(kMr * kc));
+        grow(own, static_cast<std::size_t>(kMr * kKc));  // the largest at once: a thread grows it once
         pack_a(a, lda, ta, tail, m - tail, k0, kc, own.data());
       }
       auto panel_of = [&](Index i0) {

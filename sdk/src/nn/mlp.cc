@@ -335,7 +335,7 @@ std::span<const float> Mlp::forward_grouped(const float* group_x, int groups, in
   if (rows == 0) return {infer_out_.data(), 0};
 
   // The rows go through the network a chunk at a time, the chunks shared among the
-  // threads (or, when there are fewer chunks than threads, each chunk's products are). With
+  // threads (or, with one chunk, its slices and products are). With
   // several chunks each thread packs every layer's weights once for all of its chunks (layer
   // 0's row part, then W1, W2, ...), in its own copy: no serial packing, and no thread reads
   // panels from another core's cache. One chunk (CEM acting on one state) reads them in
@@ -345,17 +345,35 @@ std::span<const float> Mlp::forward_grouped(const float* group_x, int groups, in
   const bool packed = chunks > 1;
   const int workers = std::min(threads_, chunks);
   if (chunk_scratch_.size() < static_cast<std::size_t>(workers)) chunk_scratch_.resize(static_cast<std::size_t>(workers));
-  for (ChunkScratch& s : chunk_scratch_) s.prepared = false;
   const int gemm_threads = workers == 1 ? threads_ : 1;
+  // Every thread's scratch grows to this call's largest chunk before any runs: which thread
+  // takes which chunk changes from call to call, and a warm call must not allocate
+  const Index h = sizes_[1], widest = *std::max_element(sizes_.begin() + 1, sizes_.end());
+  const Index ld_max = chunk + kLdPad;  // padded_ld(n) <= n + kLdPad for every n <= chunk
+  const Index groups_max = std::min<Index>(groups, (chunk + rows_per_group - 2) / rows_per_group + 1);
+  for (int w = 0; w < workers; ++w) {
+    ChunkScratch& s = chunk_scratch_[static_cast<std::size_t>(w)];
+    s.prepared = false;
+    grow(s.rows_t, static_cast<std::size_t>(row_dim * ld_max));
+    grow(s.a, static_cast<std::size_t>(widest * ld_max));
+    grow(s.b, static_cast<std::size_t>(widest * ld_max));
+    grow(s.dot, static_cast<std::size_t>(ld_max));
+    grow(s.group_pre, static_cast<std::size_t>(groups_max * h));
+    if (layers >= 2) grow(s.slice, static_cast<std::size_t>(h * kSliceColumns * gemm_threads));
+    s.slice_starts.reserve(static_cast<std::size_t>(chunk + 2));
+    grow(s.gemm_ws, detail::prepared_b_floats(group_dim, h, true));
+    s.panels.resize(static_cast<std::size_t>(layers));
+    for (int l = 0; l < layers && packed; ++l)
+      grow(s.panels[static_cast<std::size_t>(l)], detail::prepared_a_floats(sizes_[l + 1], l == 0 ? row_dim : sizes_[l]));
+  }
   auto run_chunk = [&](int c, int worker) {
     ChunkScratch& s = chunk_scratch_[static_cast<std::size_t>(worker)];
     if (!s.prepared) {
       // W0's group part transposed for the groups' shared part, and the packed panels
-      const auto w0 = detail::prepare_b(group_dim, sizes_[1], params_.data() + w_offset_[0], in, true, s.gemm_ws);
+      const auto w0 = detail::prepare_b(group_dim, h, params_.data() + w_offset_[0], in, true, s.gemm_ws);
       s.w0_group = w0.data;
       s.w0_group_ld = w0.ld;
       s.w0_group_transposed = w0.transposed;
-      s.panels.resize(static_cast<std::size_t>(layers));
       for (int l = 0; l < layers && packed; ++l) {
         const Index lin = l == 0 ? row_dim : sizes_[l];
         const float* w = params_.data() + w_offset_[l] + (l == 0 ? group_dim : 0);
@@ -373,24 +391,20 @@ std::span<const float> Mlp::forward_grouped(const float* group_x, int groups, in
 
 void Mlp::forward_chunk(ChunkScratch& s, bool packed, const float* group_x, int group_dim, const float* row_x,
                         int rows_per_group, Index first, Index n, int gemm_threads) {
+  // s's buffers are sized by forward_grouped for its largest chunk
   const int layers = static_cast<int>(sizes_.size()) - 1;
-  const int widest = *std::max_element(sizes_.begin() + 1, sizes_.end());
   const int row_dim = sizes_[0] - group_dim;
   const Index h = sizes_[1];
 
   // the shared first-layer part of the groups the chunk's rows belong to, once per group:
-  // group_pre = group_x W0[:, :group_dim]^T + b0 (a group's row has the same sums whichever
-  // chunk computes it, with however many other groups)
+  // group_pre = group_x W0[:, :group_dim]^T + b0 (with AVX-512 a group's row has the same
+  // sums whichever chunk computes it, with however many other groups)
   const Index g_first = first / rows_per_group, g_count = (first + n - 1) / rows_per_group - g_first + 1;
-  grow(s.group_pre, static_cast<std::size_t>(g_count * h));
   const detail::PreparedB w0_group{s.w0_group, s.w0_group_ld, s.w0_group_transposed, group_dim, h};
   detail::gemm(g_count, group_x + g_first * group_dim, group_dim, false, w0_group, s.group_pre.data(), h,
                detail::Epilogue{.accumulate = false, .col_bias = params_.data() + b_offset_[0]});
   auto group_pre = [&](Index c) { return s.group_pre.data() + ((first + c) / rows_per_group - g_first) * h; };
   const Index ld = padded_ld(n);  // between feature rows
-  grow(s.rows_t, static_cast<std::size_t>(row_dim) * ld);
-  grow(s.a, static_cast<std::size_t>(widest) * ld);
-  grow(s.b, static_cast<std::size_t>(widest) * ld);
 
   // the chunk's row inputs, one feature per row
   const float* x = row_x + first * row_dim;
@@ -416,14 +430,15 @@ void Mlp::forward_chunk(ChunkScratch& s, bool packed, const float* group_x, int 
   };
 
   // A last layer with one output (a critic's) on a ReLU or linear layer is folded into that
-  // layer's stores: each candidate's value is summed as the layer's outputs are made, in
-  // the order a product of its own would sum them, and those outputs are never stored
+  // layer's stores: each candidate's value is summed as the layer's outputs are made, in one
+  // chain over them in order (the sums of a product of its own, for up to 256 of them),
+  // and those outputs are never stored
   const Index out_dim = sizes_.back();
   float* out_rows = infer_out_.data() + first * out_dim;
   const bool fold = layers >= 3 && out_dim == 1 && (hidden_ == Activation::relu || hidden_ == Activation::identity);
-  // the sums go to a 64-byte aligned buffer of this chunk's, so threads summing neighbouring
-  // slices or chunks never write to one cache line
-  grow(s.dot, static_cast<std::size_t>(n + kLdPad));
+  // the sums go to a 64-byte aligned buffer of the thread's own, so threads summing
+  // different chunks never write to one cache line (slices of one chunk can, where a group
+  // ends inside a line)
   float* dot = s.dot.data() + (-(reinterpret_cast<std::uintptr_t>(s.dot.data()) / sizeof(float)) & (kLdPad - 1));
   auto folded = [&](int l, detail::Epilogue e, Index c0, Index c1) {
     if (!fold || l != layers - 2) return e;
@@ -448,19 +463,19 @@ void Mlp::forward_chunk(ChunkScratch& s, bool packed, const float* group_x, int 
   }
   s.slice_starts.push_back(n);
   const Index ld0 = layers >= 2 ? kSliceColumns : ld;
-  grow(s.slice, static_cast<std::size_t>(h * kSliceColumns * gemm_threads));
   auto run_slice = [&](int i, int worker) {
     const Index c0 = s.slice_starts[static_cast<std::size_t>(i)], c1 = s.slice_starts[static_cast<std::size_t>(i) + 1];
     float* y0 = layers >= 2 ? s.slice.data() + worker * h * kSliceColumns : s.a.data() + c0;
+    const float* x0 = row_dim > 0 ? s.rows_t.data() + c0 : nullptr;  // no row part: a product of k = 0
     if (per_group) {
       const float* pre = group_pre(c0);
-      product(0, s.rows_t.data() + c0, ld, y0, ld0, detail::Epilogue{.accumulate = false, .row_bias = pre}, c1 - c0, 1);
+      product(0, x0, ld, y0, ld0, detail::Epilogue{.accumulate = false, .row_bias = pre}, c1 - c0, 1);
     } else {
       for (Index c = c0; c < c1; ++c) {
         const float* pre = group_pre(c);
         for (Index o = 0; o < h; ++o) y0[o * ld0 + c - c0] = pre[o];
       }
-      product(0, s.rows_t.data() + c0, ld, y0, ld0, detail::Epilogue{.accumulate = true}, c1 - c0, 1);
+      product(0, x0, ld, y0, ld0, detail::Epilogue{.accumulate = true}, c1 - c0, 1);
     }
     if (layers >= 2) {
       const detail::Epilogue e{.accumulate = false, .row_bias = params_.data() + b_offset_[1]};
