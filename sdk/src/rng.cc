@@ -38,7 +38,6 @@ std::uint64_t Rng::next_u64() {
   return x;
 }
 
-
 float Rng::uniform() {
   // 24 random bits give every float in [0, 1) with spacing 2^-24.
   return static_cast<float>(next_u64() >> 40) * 0x1.0p-24f;

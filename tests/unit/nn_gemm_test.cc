@@ -143,6 +143,21 @@ TEST(Gemm, PreparedPanelsGiveTheSameBitsAsPackingOnTheFly) {
   EXPECT_EQ(direct, prepared);
 }
 
+TEST(Gemm, APreparedBIsFoundAgainInItsStorage) {
+  // what prepare_b returned, from the storage alone (a caller that keeps only that)
+  for (bool tb : {false, true}) {
+    Problem p(3, 70, 40, false, tb, 13);
+    std::vector<float> storage;
+    const auto made = d::prepare_b(p.k, p.n, p.b.data(), p.ldb, tb, storage);
+    const auto found = d::prepared_b_in(storage, p.k, p.n, p.b.data(), p.ldb, tb);
+    EXPECT_EQ(found.data, made.data) << "tb " << tb;
+    EXPECT_EQ(found.ld, made.ld);
+    EXPECT_EQ(found.transposed, made.transposed);
+    EXPECT_EQ(found.k, made.k);
+    EXPECT_EQ(found.n, made.n);
+  }
+}
+
 TEST(Gemm, DotEpilogueSumsTheFinalRowsInOrderLikeAOneRowProduct) {
   // c = relu(a b + row_bias) feeds a one-output layer: dot_out[j] += sum_i w[i] c(i, j).
   // Folded into the stores, it must equal the separate 1 x m product over the stored c (to
@@ -179,7 +194,9 @@ TEST(Gemm, DotEpilogueSumsTheFinalRowsInOrderLikeAOneRowProduct) {
             for (Index i = 0; i < m; ++i) s += static_cast<double>(w[i]) * c[i * p.ldc + j];
             ASSERT_NEAR(dot[j], s, 1e-4 * (1.0 + std::abs(s))) << "column " << j;
           }
-          if (store_c) EXPECT_EQ(folded, c);
+          if (store_c) {
+            EXPECT_EQ(folded, c);
+          }
         }
       }
 }

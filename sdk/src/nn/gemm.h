@@ -1,10 +1,10 @@
 // The SDK's one matrix-product path (internal to libxplore_sdk): row-major float GEMM.
 // With AVX-512 (gemm_avx512.cc) a register-blocked kernel of our own, 12 (or 8 or 4) rows
 // by 32 columns, over A read in place (or packed once in 12-row panels for many products)
-// and B read in place or transposed once into a caller-owned buffer; elsewhere Eigen 3.4's kernel (gemm_eigen.cc). Every output
-// value is one chain of fused multiply-adds in k order (per k block of 256), so a
-// product's result does not depend on the thread count or on how its rows are split. A
-// warm caller allocates nothing. Used by Mlp and Conv2d.
+// and B read in place or transposed once into a caller-owned buffer; elsewhere Eigen 3.4's
+// kernel (gemm_eigen.cc). Every output value is one chain of fused multiply-adds in k
+// order (per k block of 256), so a product's result does not depend on the thread count
+// or on how its rows are split. A warm caller allocates nothing. Used by Mlp and Conv2d.
 #pragma once
 
 #include <cstddef>
@@ -45,6 +45,9 @@ PreparedA prepared_a_in(const std::vector<float>& storage, Index m, Index k);
 // by up to `threads` threads.
 PreparedB prepare_b(Index k, Index n, const float* b, Index ldb, bool tb, std::vector<float>& storage,
                     int threads = 1);
+// The PreparedB that prepare_b(k, n, b, ldb, tb, storage) made, found again (by a caller
+// that keeps only the storage between calls).
+PreparedB prepared_b_in(const std::vector<float>& storage, Index k, Index n, const float* b, Index ldb, bool tb);
 
 // Floats of storage prepare_a / prepare_b need (prepare_b: 0 when it keeps a view).
 std::size_t prepared_a_floats(Index m, Index k);
@@ -58,8 +61,8 @@ std::size_t prepared_b_floats(Index k, Index n, bool tb);
 // that layer's inputs: dot_out[j] = fma(dot_weights[i], c(i, j), dot_out[j]) for i = 0, 1,
 // ... in order (one chain per column over all m rows: with AVX-512 the same sums as a
 // separate 1 x m product for m <= 256, its one k block), so the next layer never reads c
-// back. Such a product runs on one thread. Without store_c,
-// c's final values may be left unwritten (the caller wants only the dot).
+// back. Such a product runs on one thread. Without store_c, c's final values may be left
+// unwritten (the caller wants only the dot).
 struct Epilogue {
   bool accumulate = true;
   const float* row_bias = nullptr;  // m values

@@ -94,6 +94,14 @@ struct Store {
   bool store_c;
 };
 
+// the same store for a call j columns further right
+Store at_column(Store s, Index j) {
+  if (s.col_bias) s.col_bias += j;
+  if (s.keep) s.keep += j;
+  if (s.dot) s.dot += j;
+  return s;
+}
+
 // Where a kernel call reads its MR rows of op(A) for k block [k0, k0 + kc): element (r, kk)
 // at p[kk * step + r] (k-major: a packed panel, step kMr, or a transposed A read in place,
 // step lda), or at p[r * step + kk] (row-major: an A read in place, step lda, full 12-row
@@ -188,40 +196,24 @@ void kernel(Index kc, const float* a, Index a_step, const float* b, Index ldb, c
 
 // One row of c (a layer with one output, as c^T): c[0, n) = [c +] a[0, kc) (a panel's
 // first row, stride kMr) * b [+ biases], 128 columns at a time, so eight independent sums
-// hide the FMA latency that a 1 x 32 tile would wait on. Same sums as kernel<MR>.
+// hide the FMA latency that a 1 x 32 tile would wait on. Same sums and the same epilogue
+// (finish) as kernel<MR>.
 void kernel_one_row(Index kc, const float* panel, const PreparedB& b, Index k0, float* c, const Store& store) {
   constexpr int kVectors = 8;
   const float* b_rows = b.data + k0 * b.ld;
-  const __m512 zero = _mm512_setzero_ps();
   for (Index j = 0; j < b.n; j += kVectors * kLanes) {
     __mmask16 mask[kVectors];
     for (int v = 0; v < kVectors; ++v) mask[v] = lanes_mask(std::max<Index>(0, b.n - j - v * kLanes));
-    __m512 acc[kVectors];
-    for (int v = 0; v < kVectors; ++v) acc[v] = zero;
+    __m512 acc[kVectors][1];
+    for (int v = 0; v < kVectors; ++v) acc[v][0] = _mm512_setzero_ps();
     const float* bk = b_rows + j;
     for (Index kk = 0; kk < kc; ++kk, bk += b.ld) {
       const __m512 x = _mm512_set1_ps(panel[kk * kMr]);
 #pragma GCC unroll 8
       for (int v = 0; v < kVectors; ++v)
-        acc[v] = _mm512_fmadd_ps(x, _mm512_maskz_loadu_ps(mask[v], bk + v * kLanes), acc[v]);
+        acc[v][0] = _mm512_fmadd_ps(x, _mm512_maskz_loadu_ps(mask[v], bk + v * kLanes), acc[v][0]);
     }
-    for (int v = 0; v < kVectors; ++v) {
-      float* out = c + j + v * kLanes;
-      __m512 y = acc[v];
-      if (store.load_c) y = _mm512_add_ps(y, _mm512_maskz_loadu_ps(mask[v], out));
-      if (store.row_bias) y = _mm512_add_ps(y, _mm512_set1_ps(store.row_bias[0]));
-      if (store.col_bias) y = _mm512_add_ps(y, _mm512_maskz_loadu_ps(mask[v], store.col_bias + j + v * kLanes));
-      if (store.relu) y = _mm512_max_ps(y, zero);
-      if (store.keep)
-        y = _mm512_maskz_mov_ps(
-            _mm512_cmp_ps_mask(_mm512_maskz_loadu_ps(mask[v], store.keep + j + v * kLanes), zero, _CMP_GT_OQ), y);
-      if (store.dot) {
-        float* dot = store.dot + j + v * kLanes;
-        _mm512_mask_storeu_ps(dot, mask[v],
-                              _mm512_fmadd_ps(_mm512_set1_ps(store.dot_w[0]), y, _mm512_maskz_loadu_ps(mask[v], dot)));
-      }
-      if (store.store_c) _mm512_mask_storeu_ps(out, mask[v], y);
-    }
+    finish<1, kVectors, false, true>(acc, c + j, 0, 1, mask, at_column(store, j));
   }
 }
 
@@ -238,11 +230,9 @@ void tile_rows(Index kc, const APanel& a, const float* bj, Index ldb, const __mm
 }
 
 void tile(Index kc, const APanel& a, const PreparedB& b, Index k0, Index j, float* c, Index ldc, Index rows,
-          Store store) {
+          const Store& store_at_0) {
   const float* bj = b.data + k0 * b.ld + j;
-  if (store.col_bias) store.col_bias += j;
-  if (store.keep) store.keep += j;
-  if (store.dot) store.dot += j;
+  const Store store = at_column(store_at_0, j);
   const Index left = b.n - j;
   const __mmask16 m[2] = {lanes_mask(left), lanes_mask(std::max<Index>(0, left - kLanes))};
   if (left >= kNr) tile_rows<2, true>(kc, a, bj, b.ld, m, c + j, ldc, rows, store);
@@ -316,9 +306,11 @@ struct RowRanges {
   }
 };
 
-float* align64(float* p) {
+// the first 64-byte aligned float at or after p
+template <typename Float>
+Float* align64(Float* p) {
   const auto address = reinterpret_cast<std::uintptr_t>(p);
-  return reinterpret_cast<float*>((address + 63) & ~std::uintptr_t(63));
+  return reinterpret_cast<Float*>((address + 63) & ~std::uintptr_t(63));
 }
 
 void run_blocks(RowRanges& job, int threads) {
@@ -405,7 +397,12 @@ PreparedB prepare_b(Index k, Index n, const float* b, Index ldb, bool tb, std::v
   };
   const double values = static_cast<double>(n) * static_cast<double>(k);
   parallel_for(values >= 32768 ? threads : 1, static_cast<int>((n + kLanes - 1) / kLanes), columns);
-  return {out, ld, false, k, n};
+  return prepared_b_in(storage, k, n, b, ldb, tb);
+}
+
+PreparedB prepared_b_in(const std::vector<float>& storage, Index k, Index n, const float* b, Index ldb, bool tb) {
+  if (!tb) return {b, ldb, false, k, n};
+  return {align64(storage.data()), prepared_b_ld(n), false, k, n};
 }
 
 void gemm(const PreparedA& a, const PreparedB& b, float* c, Index ldc, const Epilogue& epilogue, int threads) {

@@ -119,7 +119,11 @@ PreparedA prepare_a(Index m, Index k, const float* a, Index lda, bool ta, std::v
 
 PreparedA prepared_a_in(const std::vector<float>& storage, Index m, Index k) { return {storage.data(), k, m, k}; }
 
-PreparedB prepare_b(Index k, Index n, const float* b, Index ldb, bool tb, std::vector<float>&, int) {
+PreparedB prepare_b(Index k, Index n, const float* b, Index ldb, bool tb, std::vector<float>& storage, int) {
+  return prepared_b_in(storage, k, n, b, ldb, tb);
+}
+
+PreparedB prepared_b_in(const std::vector<float>&, Index k, Index n, const float* b, Index ldb, bool tb) {
   return {b, ldb, tb, k, n};
 }
 

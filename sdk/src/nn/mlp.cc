@@ -97,22 +97,6 @@ void multiply_derivative_rows(Activation act, float* delta, const float* y, Inde
     multiply_derivative(act, delta + r * ld, y + r * ld, static_cast<std::size_t>(width));
 }
 
-// sums[j] += x(0, j) + x(1, j) + ... in row order, for `cols` columns of rows ld apart:
-// 64 columns at a time held in a local block, so the rows stream past it once
-void add_column_sums(float* __restrict sums, const float* __restrict x, Index rows, Index cols, Index ld) {
-  constexpr Index kColumns = 64;
-  for (Index j0 = 0; j0 < cols; j0 += kColumns) {
-    const Index width = std::min(kColumns, cols - j0);
-    float block[kColumns];
-    std::copy_n(sums + j0, width, block);
-    for (Index r = 0; r < rows; ++r) {
-      const float* row = x + r * ld + j0;
-      for (Index j = 0; j < width; ++j) block[j] += row[j];
-    }
-    std::copy_n(block, width, sums + j0);
-  }
-}
-
 std::string shape_text(const std::vector<std::uint64_t>& sizes) {
   std::string text;
   for (std::size_t i = 0; i < sizes.size(); ++i) {
@@ -270,7 +254,11 @@ void Mlp::backward(const float* dy, float* dx) {
 
     // dW += delta^T a; db += column sums of delta
     add_weight_gradient(l, a);
-    add_column_sums(grads_.data() + b_offset_[l], delta_.data(), rows, out, ldd);
+    float* db = grads_.data() + b_offset_[l];
+    for (Index r = 0; r < rows; ++r) {
+      const float* d = delta_.data() + r * ldd;
+      for (Index o = 0; o < out; ++o) db[o] += d[o];
+    }
 
     // delta of the layer below = (delta W) * f'(its output), rows lda apart like its output
     if (l > 0) {
@@ -370,10 +358,7 @@ std::span<const float> Mlp::forward_grouped(const float* group_x, int groups, in
     ChunkScratch& s = chunk_scratch_[static_cast<std::size_t>(worker)];
     if (!s.prepared) {
       // W0's group part transposed for the groups' shared part, and the packed panels
-      const auto w0 = detail::prepare_b(group_dim, h, params_.data() + w_offset_[0], in, true, s.gemm_ws);
-      s.w0_group = w0.data;
-      s.w0_group_ld = w0.ld;
-      s.w0_group_transposed = w0.transposed;
+      detail::prepare_b(group_dim, h, params_.data() + w_offset_[0], in, true, s.gemm_ws);
       for (int l = 0; l < layers && packed; ++l) {
         const Index lin = l == 0 ? row_dim : sizes_[l];
         const float* w = params_.data() + w_offset_[l] + (l == 0 ? group_dim : 0);
@@ -400,7 +385,7 @@ void Mlp::forward_chunk(ChunkScratch& s, bool packed, const float* group_x, int 
   // group_pre = group_x W0[:, :group_dim]^T + b0 (with AVX-512 a group's row has the same
   // sums whichever chunk computes it, with however many other groups)
   const Index g_first = first / rows_per_group, g_count = (first + n - 1) / rows_per_group - g_first + 1;
-  const detail::PreparedB w0_group{s.w0_group, s.w0_group_ld, s.w0_group_transposed, group_dim, h};
+  const auto w0_group = detail::prepared_b_in(s.gemm_ws, group_dim, h, params_.data() + w_offset_[0], sizes_[0], true);
   detail::gemm(g_count, group_x + g_first * group_dim, group_dim, false, w0_group, s.group_pre.data(), h,
                detail::Epilogue{.accumulate = false, .col_bias = params_.data() + b_offset_[0]});
   auto group_pre = [&](Index c) { return s.group_pre.data() + ((first + c) / rows_per_group - g_first) * h; };

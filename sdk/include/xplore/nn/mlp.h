@@ -99,9 +99,6 @@ class Mlp {
     // this thread's copy of this call's weights, made ready for its products: W0's group
     // part (transposed, in gemm_ws) and, with several chunks, each layer's packed panels
     std::vector<float> gemm_ws;
-    const float* w0_group = nullptr;  // a PreparedB's data, ld and layout
-    std::ptrdiff_t w0_group_ld = 0;
-    bool w0_group_transposed = false;
     std::vector<std::vector<float>> panels;
     bool prepared = false;
   };
