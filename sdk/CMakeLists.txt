@@ -14,8 +14,10 @@ add_library(xplore_sdk SHARED
   src/nn/cem.cc
   src/nn/conv.cc
   src/nn/gemm.cc
+  src/nn/gemm_avx2.cc
   src/nn/gemm_avx512.cc
   src/nn/gemm_eigen.cc
+  src/nn/isa.cc
   src/nn/parallel.cc
   src/nn/mlp.cc
   src/nn/optim.cc

@@ -24,6 +24,7 @@
 #include "loader.h"
 #include "manifest.h"
 #include "provenance.h"
+#include "xplore/nn/isa.h"
 #include "run_store.h"
 #include "trainer.h"
 #include "video_writer.h"
@@ -663,6 +664,14 @@ int main(int argc, char** argv) {
     cl = parse(argc, argv);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "xplore: %s\n%s", e.what(), kUsage);
+    return kExitUsage;
+  }
+  // the kernels' instruction set, chosen once for the process: a bad XPLORE_ISA stops here,
+  // before any run starts
+  try {
+    nn::active_isa();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "xplore: %s\n", e.what());
     return kExitUsage;
   }
   if (cl.command == "run") return cmd_run(cl);

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <thread>
 
+#include "xplore/nn/isa.h"
 #include "xplore/version.h"
 
 namespace xplore::kernel {
@@ -61,14 +62,8 @@ std::vector<std::pair<std::string, std::string>> provenance() {
   const std::string optimised = "not optimised";
 #endif
   p.emplace_back("build", std::string("gcc ") + __VERSION__ + ", " + optimised + ", " + assertions);
-  // the kernel and the SDK are compiled with the same instruction-set flags
-#if defined(__AVX512F__)
-  p.emplace_back("gemm", "AVX-512 kernel (compiled for AVX-512)");
-#elif defined(__AVX2__) && defined(__FMA__)
-  p.emplace_back("gemm", "Eigen (compiled for AVX2 + FMA)");
-#else
-  p.emplace_back("gemm", "Eigen (compiled for baseline x86-64)");
-#endif
+  // the instruction set of the SDK's kernels, chosen at start-up (XPLORE_ISA may lower it)
+  p.emplace_back("isa", nn::isa_description());
   p.emplace_back("cpu", cpu_model() + " (" + cpu_vector_flags() + ")");
   p.emplace_back("cores", std::to_string(std::thread::hardware_concurrency()));
   utsname u{};

@@ -250,9 +250,13 @@ void provenance_section(std::ostream& md, const std::vector<RunRecord>& runs, co
   }
   md << "- runs: " << runs.size() << ", wall time " << fixed(total_wall, 0) << " s in all ("
      << fixed(total_wall / 3600.0, 2) << " hours, summed over runs; each run's `run.threads` is in the settings)\n";
-  for (const char* k : {"commit", "version", "build", "gemm", "cpu", "cores", "host"})
+  // "isa" since the kernels are chosen at run time; "gemm" in the logs of earlier builds
+  for (const char* k : {"commit", "version", "build", "isa", "gemm", "cpu", "cores", "host"}) {
+    const bool optional = std::string_view(k) == "isa" || std::string_view(k) == "gemm";
+    if (optional && !everything.count(k)) continue;
     md << "- " << k << ": " << (everything.count(k) ? joined(everything.at(k)) : "unknown (runs older than the log's session headers)")
        << "\n";
+  }
   md << "\nPlugins (SHA-256 from each run's `plugins.txt`; more than one hash for a plugin means its runs used "
         "different builds):\n\n| plugin | SHA-256 | runs |\n|---|---|---|\n";
   for (const auto& [plugin, hashes] : plugin_hashes)

@@ -2,9 +2,10 @@
 // and the fraction of the peak they reach. Header-only; include it from any *_bench.cc.
 //
 // The peak is what one thread gets from independent chains of fused multiply-adds on the
-// widest vectors the build targets (-march=native: AVX-512 where the CPU has it, else
-// AVX2+FMA; SSE2 multiply-adds or scalar code without FMA), in FLOP per CPU second (an
-// FMA is 2 FLOP). report_flops
+// vectors of the instruction set the SDK's kernels run on (xplore/nn/isa.h: 512-bit FMAs
+// for avx512, 256-bit FMAs for avx2, SSE2 multiplies and adds for baseline), in FLOP per
+// CPU second (an FMA is 2 FLOP), so XPLORE_ISA=avx2 on an AVX-512 machine is measured
+// against the AVX2 peak. report_flops
 // divides a benchmark's FLOP by the CPU time of its loop too, so the figures compare like
 // for like on a machine that other work shares.
 #pragma once
@@ -20,12 +21,14 @@
 #include <cstdio>
 #include <string>
 
+#include "xplore/nn/isa.h"
+
 namespace xplore::bench {
 
 struct FmaPeak {
   double flops_per_s = 0;  // FLOP per CPU second on one thread
   int lanes = 1;           // floats per vector FMA
-  const char* isa = "";    // "avx512", "avx2", "sse2" or "scalar"
+  std::string isa;         // "avx512", "avx2" or "baseline" (the kernels' instruction set)
   long iterations = 0;     // fma_chains iterations of one ~50 ms run
 };
 
@@ -37,75 +40,106 @@ inline double thread_cpu_seconds() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-#if defined(__AVX512F__) && (defined(__x86_64__) || defined(__i386__))
-// independent chains: more than FMA latency (4 cycles) x FMA pipes (2) on current
-// cores, and with the two constants within the vector registers (32 here, 16 with AVX2)
-constexpr int kChains = 16;
-constexpr int kLanes = 16;
-constexpr const char* kIsa = "avx512";
-using Vec = __m512;
-inline Vec vset(float x) { return _mm512_set1_ps(x); }
-inline Vec vfma(Vec a, Vec b, Vec c) { return _mm512_fmadd_ps(a, b, c); }
-inline Vec vadd(Vec a, Vec b) { return _mm512_add_ps(a, b); }
-inline float vsum(Vec a) {  // not _mm512_reduce_add_ps: GCC 12 warns inside it
-  alignas(64) float v[16];
-  _mm512_store_ps(v, a);
+// Independent chains of multiply-adds on the vectors of each instruction set: more
+// chains than FMA latency (4 cycles) x FMA pipes (2) on current cores, and within the
+// vector registers (32 with AVX-512, 16 below). Each is compiled for its instruction set
+// by a target attribute and called only on a CPU that has it. The result depends on every
+// multiply-add, so none is dropped.
+struct Chains {
+  int chains;
+  int lanes;
+};
+
+#if defined(__x86_64__) || defined(__i386__)
+constexpr Chains kAvx512{16, 16};
+[[gnu::target("avx512f"), gnu::noinline]] inline float fma_chains_avx512(long iterations, float seed) {
+  __m512 acc[16];
+  for (int i = 0; i < 16; ++i) acc[i] = _mm512_set1_ps(seed + 0.01f * static_cast<float>(i));
+  const __m512 m = _mm512_set1_ps(0.9999999f), c = _mm512_set1_ps(1e-7f);
+  for (long it = 0; it < iterations; ++it) {
+#pragma GCC unroll 16
+    for (int i = 0; i < 16; ++i) acc[i] = _mm512_fmadd_ps(acc[i], m, c);
+  }
+  for (int i = 1; i < 16; ++i) acc[0] = _mm512_add_ps(acc[0], acc[i]);
+  alignas(64) float v[16];  // not _mm512_reduce_add_ps: GCC 12 warns inside it
+  _mm512_store_ps(v, acc[0]);
   float s = 0;
   for (float x : v) s += x;
   return s;
 }
-#elif defined(__FMA__) && defined(__AVX__) && (defined(__x86_64__) || defined(__i386__))
-constexpr int kChains = 12;
-constexpr int kLanes = 8;
-constexpr const char* kIsa = "avx2";
-using Vec = __m256;
-inline Vec vset(float x) { return _mm256_set1_ps(x); }
-inline Vec vfma(Vec a, Vec b, Vec c) { return _mm256_fmadd_ps(a, b, c); }
-inline Vec vadd(Vec a, Vec b) { return _mm256_add_ps(a, b); }
-inline float vsum(Vec a) {
+
+constexpr Chains kAvx2{12, 8};
+[[gnu::target("avx2,fma"), gnu::noinline]] inline float fma_chains_avx2(long iterations, float seed) {
+  __m256 acc[12];
+  for (int i = 0; i < 12; ++i) acc[i] = _mm256_set1_ps(seed + 0.01f * static_cast<float>(i));
+  const __m256 m = _mm256_set1_ps(0.9999999f), c = _mm256_set1_ps(1e-7f);
+  for (long it = 0; it < iterations; ++it) {
+#pragma GCC unroll 12
+    for (int i = 0; i < 12; ++i) acc[i] = _mm256_fmadd_ps(acc[i], m, c);
+  }
+  for (int i = 1; i < 12; ++i) acc[0] = _mm256_add_ps(acc[0], acc[i]);
   alignas(32) float v[8];
-  _mm256_store_ps(v, a);
+  _mm256_store_ps(v, acc[0]);
   float s = 0;
   for (float x : v) s += x;
   return s;
 }
-#elif defined(__SSE2__) && (defined(__x86_64__) || defined(__i386__))
-// no FMA: a multiply and an add (still 2 FLOP), as Eigen's SSE kernels do
-constexpr int kChains = 12;
-constexpr int kLanes = 4;
-constexpr const char* kIsa = "sse2";
-using Vec = __m128;
-inline Vec vset(float x) { return _mm_set1_ps(x); }
-inline Vec vfma(Vec a, Vec b, Vec c) { return _mm_add_ps(_mm_mul_ps(a, b), c); }
-inline Vec vadd(Vec a, Vec b) { return _mm_add_ps(a, b); }
-inline float vsum(Vec a) {
+
+// baseline: no FMA, a multiply and an add (still 2 FLOP), as Eigen's SSE2 kernel does
+constexpr Chains kBaseline{12, 4};
+[[gnu::noinline]] inline float fma_chains_baseline(long iterations, float seed) {
+  __m128 acc[12];
+  for (int i = 0; i < 12; ++i) acc[i] = _mm_set1_ps(seed + 0.01f * static_cast<float>(i));
+  const __m128 m = _mm_set1_ps(0.9999999f), c = _mm_set1_ps(1e-7f);
+  for (long it = 0; it < iterations; ++it) {
+#pragma GCC unroll 12
+    for (int i = 0; i < 12; ++i) acc[i] = _mm_add_ps(_mm_mul_ps(acc[i], m), c);
+  }
+  for (int i = 1; i < 12; ++i) acc[0] = _mm_add_ps(acc[0], acc[i]);
   alignas(16) float v[4];
-  _mm_store_ps(v, a);
+  _mm_store_ps(v, acc[0]);
   return v[0] + v[1] + v[2] + v[3];
 }
 #else
-constexpr int kChains = 12;
-constexpr int kLanes = 1;
-constexpr const char* kIsa = "scalar";
-using Vec = float;
-inline Vec vset(float x) { return x; }
-inline Vec vfma(Vec a, Vec b, Vec c) { return a * b + c; }  // std::fma would be a library call
-inline Vec vadd(Vec a, Vec b) { return a + b; }
-inline float vsum(Vec a) { return a; }
+constexpr Chains kBaseline{12, 1};
+[[gnu::noinline]] inline float fma_chains_baseline(long iterations, float seed) {
+  float acc[12];
+  for (int i = 0; i < 12; ++i) acc[i] = seed + 0.01f * static_cast<float>(i);
+  for (long it = 0; it < iterations; ++it)
+    for (int i = 0; i < 12; ++i) acc[i] = acc[i] * 0.9999999f + 1e-7f;
+  float s = 0;
+  for (float x : acc) s += x;
+  return s;
+}
 #endif
 
-// iterations x kChains vector FMAs; the result depends on every one, so none is dropped
-[[gnu::noinline]] inline float fma_chains(long iterations, float seed) {
-  Vec acc[kChains];
-  for (int i = 0; i < kChains; ++i) acc[i] = vset(seed + 0.01f * static_cast<float>(i));
-  const Vec m = vset(0.9999999f), c = vset(1e-7f);
-  for (long it = 0; it < iterations; ++it) {
-#pragma GCC unroll 16
-    for (int i = 0; i < kChains; ++i) acc[i] = vfma(acc[i], m, c);
+// the chains of the instruction set the SDK's kernels use (xplore/nn/isa.h)
+inline Chains active_chains() {
+#if defined(__x86_64__) || defined(__i386__)
+  switch (xplore::nn::active_isa()) {
+    case xplore::nn::Isa::avx512:
+      return kAvx512;
+    case xplore::nn::Isa::avx2:
+      return kAvx2;
+    case xplore::nn::Isa::baseline:
+      break;
   }
-  Vec total = acc[0];
-  for (int i = 1; i < kChains; ++i) total = vadd(total, acc[i]);
-  return vsum(total);
+#endif
+  return kBaseline;
+}
+
+inline float fma_chains(long iterations, float seed) {
+#if defined(__x86_64__) || defined(__i386__)
+  switch (xplore::nn::active_isa()) {
+    case xplore::nn::Isa::avx512:
+      return fma_chains_avx512(iterations, seed);
+    case xplore::nn::Isa::avx2:
+      return fma_chains_avx2(iterations, seed);
+    case xplore::nn::Isa::baseline:
+      break;
+  }
+#endif
+  return fma_chains_baseline(iterations, seed);
 }
 
 // The best FLOP per CPU second of `runs` runs of `iterations` on this thread
@@ -116,7 +150,8 @@ inline double best_rate(long iterations, int runs) {
     const double t0 = thread_cpu_seconds();
     sink = sink + fma_chains(iterations, 1.0f + 1e-3f * static_cast<float>(run));
     const double seconds = thread_cpu_seconds() - t0;
-    best = std::max(best, 2.0 * kChains * kLanes * static_cast<double>(iterations) / seconds);
+    const Chains c = active_chains();
+    best = std::max(best, 2.0 * c.chains * c.lanes * static_cast<double>(iterations) / seconds);
   }
   return best;
 }
@@ -139,8 +174,8 @@ inline const FmaPeak& fma_peak() {
     }
     FmaPeak p;
     p.flops_per_s = best_rate(iterations, 7);
-    p.lanes = kLanes;
-    p.isa = kIsa;
+    p.lanes = active_chains().lanes;
+    p.isa = std::string(xplore::nn::isa_name(xplore::nn::active_isa()));
     p.iterations = iterations;
     return p;
   }();
@@ -156,7 +191,7 @@ inline double fma_peak_now() { return detail::best_rate(std::max(1L, fma_peak().
 inline void add_fma_peak_context() {
   const FmaPeak& p = fma_peak();
   char text[96];
-  std::snprintf(text, sizeof text, "%.1f GFLOP/s (%s, %d floats per FMA, one thread)", p.flops_per_s * 1e-9, p.isa,
+  std::snprintf(text, sizeof text, "%.1f GFLOP/s (%s, %d floats per FMA, one thread)", p.flops_per_s * 1e-9, p.isa.c_str(),
                 p.lanes);
   benchmark::AddCustomContext("fma_peak", text);
 }

@@ -1,10 +1,14 @@
 // The SDK's matrix-product path (sdk/src/nn/gemm.h) against a double-precision reference
 // over every transpose, edge shapes and k blocks, its epilogues, and its thread pool: every
-// part runs once, errors come back, and results are bit-identical at any thread count.
+// part runs once, errors come back, and results are bit-identical at any thread count. The
+// tests named Gemm run on the path of the instruction set in use (CTest runs them again
+// under XPLORE_ISA=baseline); those named GemmPaths run every path this CPU supports, and
+// check that the AVX-512 and AVX2 kernels give the same bits.
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <stdexcept>
 #include <vector>
 
@@ -186,9 +190,9 @@ TEST(Gemm, DotEpilogueSumsTheFinalRowsInOrderLikeAOneRowProduct) {
                   threads);
           SCOPED_TRACE(::testing::Message() << m << " rows, k " << k << ", store_c " << store_c << ", " << threads
                                             << " threads");
-#if defined(__AVX512F__)
-          EXPECT_EQ(dot, want);  // m <= 256: the separate product's k is one block
-#endif
+          if (xplore::nn::active_isa() != xplore::nn::Isa::baseline) {
+            EXPECT_EQ(dot, want);  // m <= 256: the separate product's k is one block
+          }
           for (Index j = 0; j < p.n; ++j) {
             double s = 0;
             for (Index i = 0; i < m; ++i) s += static_cast<double>(w[i]) * c[i * p.ldc + j];
@@ -214,6 +218,97 @@ TEST(Gemm, ResultsAreBitIdenticalAtAnyThreadCount) {
       EXPECT_EQ(one, many) << m << " rows at " << threads << " threads";
     }
   }
+}
+
+// The instruction sets this CPU supports, lowest first
+std::vector<xplore::nn::Isa> supported_isas() {
+  std::vector<xplore::nn::Isa> isas;
+  for (auto isa : {xplore::nn::Isa::baseline, xplore::nn::Isa::avx2, xplore::nn::Isa::avx512})
+    if (static_cast<int>(isa) <= static_cast<int>(xplore::nn::best_supported_isa())) isas.push_back(isa);
+  return isas;
+}
+
+// One product through a path: op(a) op(b) with the epilogue, A prepared in panels or read
+// in place, at `threads` threads
+std::vector<float> product_on(const d::GemmPath& path, const Problem& p, const Epilogue& e, bool prepared_a,
+                              int threads) {
+  std::vector<float> c = p.c, a_storage, b_storage;
+  const auto b = path.prepare_b(p.k, p.n, p.b.data(), p.ldb, p.tb, b_storage, threads);
+  if (prepared_a)
+    path.gemm_prepared(path.prepare_a(p.m, p.k, p.a.data(), p.lda, p.ta, a_storage), b, c.data(), p.ldc, e, threads);
+  else
+    path.gemm(p.m, p.a.data(), p.lda, p.ta, b, c.data(), p.ldc, e, threads);
+  return c;
+}
+
+// The shapes of the path tests: every edge of the 12 x 32 and 6 x 16 tiles, both sides of
+// a k block of 256
+struct Shape {
+  Index m, n, k;
+};
+std::vector<Shape> edge_shapes() {
+  std::vector<Shape> shapes;
+  for (Index m : {1, 2, 5, 6, 7, 12, 13, 25, 250})
+    for (Index n : {1, 7, 8, 9, 16, 17, 33, 70})
+      for (Index k : {1, 9, 256, 300}) shapes.push_back({m, n, k});
+  return shapes;
+}
+
+TEST(GemmPaths, EveryPathMatchesTheReference) {
+  for (auto isa : supported_isas()) {
+    const d::GemmPath& path = d::gemm_path(isa);
+    for (const Shape& s : edge_shapes())
+      for (bool ta : {false, true})
+        for (bool tb : {false, true}) {
+          Problem p(s.m, s.n, s.k, ta, tb, static_cast<std::uint64_t>(s.m * 7919 + s.n * 31 + s.k));
+          const auto col_bias = random_values(static_cast<std::size_t>(s.n), 3);
+          const Epilogue e{.accumulate = (s.m + s.n) % 2 == 0, .col_bias = col_bias.data(), .relu = tb};
+          SCOPED_TRACE(::testing::Message() << xplore::nn::isa_name(isa) << " " << s.m << "x" << s.n << "x" << s.k
+                                            << " ta " << ta << " tb " << tb);
+          expect_near(product_on(path, p, e, ta != tb, 1), p.reference(e), s.k, "path");
+        }
+  }
+}
+
+TEST(GemmPaths, Avx512AndAvx2GiveTheSameBits) {
+  if (xplore::nn::best_supported_isa() != xplore::nn::Isa::avx512)
+    GTEST_SKIP() << "this CPU has no AVX-512 (best: "
+                 << xplore::nn::isa_name(xplore::nn::best_supported_isa()) << "): nothing to compare the AVX2 kernel with";
+  const d::GemmPath& wide = d::gemm_path(xplore::nn::Isa::avx512);
+  const d::GemmPath& narrow = d::gemm_path(xplore::nn::Isa::avx2);
+  for (const Shape& s : edge_shapes())
+    for (bool ta : {false, true})
+      for (bool tb : {false, true}) {
+        Problem p(s.m, s.n, s.k, ta, tb, static_cast<std::uint64_t>(s.m * 131 + s.n * 17 + s.k));
+        const auto row_bias = random_values(static_cast<std::size_t>(s.m), 4);
+        const auto col_bias = random_values(static_cast<std::size_t>(s.n), 5);
+        const auto keep = random_values(p.c.size(), 6);
+        const auto w = random_values(static_cast<std::size_t>(s.m), 7);
+        std::vector<float> dot_wide(static_cast<std::size_t>(s.n), 0.5f), dot_narrow = dot_wide;
+        Epilogue e{.accumulate = ta, .row_bias = row_bias.data(), .col_bias = col_bias.data(), .relu = true,
+                   .keep_positive = tb ? keep.data() : nullptr};
+        SCOPED_TRACE(::testing::Message() << s.m << "x" << s.n << "x" << s.k << " ta " << ta << " tb " << tb);
+        for (int threads : {1, 3}) {
+          EXPECT_EQ(product_on(wide, p, e, false, threads), product_on(narrow, p, e, false, threads));
+          EXPECT_EQ(product_on(wide, p, e, true, threads), product_on(narrow, p, e, true, threads));
+        }
+        Epilogue with_dot = e;
+        with_dot.dot_weights = w.data();
+        with_dot.dot_out = dot_wide.data();
+        const auto c_wide = product_on(wide, p, with_dot, false, 1);
+        with_dot.dot_out = dot_narrow.data();
+        EXPECT_EQ(c_wide, product_on(narrow, p, with_dot, false, 1));
+        EXPECT_EQ(dot_wide, dot_narrow);
+      }
+}
+
+TEST(GemmPaths, ForcedIsaIsTheOneInUse) {
+  // XPLORE_ISA, when CTest sets it, picks the path (else the best one the CPU has)
+  const char* forced = std::getenv("XPLORE_ISA");
+  const auto active = xplore::nn::active_isa();
+  if (forced && *forced) EXPECT_EQ(xplore::nn::isa_name(active), forced);
+  else EXPECT_EQ(active, xplore::nn::best_supported_isa());
+  EXPECT_EQ(&d::active_gemm_path(), &d::gemm_path(active));
 }
 
 TEST(ParallelFor, RunsEveryPartOnceOnDistinctWorkers) {

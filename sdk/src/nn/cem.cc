@@ -3,14 +3,7 @@
 
 #include "xplore/nn/parallel.h"
 
-// GCC 12 warns about _mm512_undefined_ps inside its own AVX-512 headers (a false positive),
-// and Eigen 3.4 has unused variables when it is not included as a system header
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wunused-variable"
-#include <Eigen/Core>
-#pragma GCC diagnostic pop
+#include "blocks.h"
 
 #include <algorithm>
 #include <cmath>
@@ -31,8 +24,8 @@ void grow(std::vector<T>& v, std::size_t n) {
 // Eigen's transcendental functions run on aligned fixed-size blocks only, so every element
 // takes the packet path: over an unaligned buffer Eigen would peel a head and tail into
 // scalar code with different rounding, and results would depend on buffer addresses.
-constexpr std::size_t kBlock = 64;
-using Block = Eigen::Array<float, kBlock, 1>;
+using detail::Block;
+using detail::kBlock;
 
 // groups per part of the work between scoring calls (1024 candidates of 64 samples)
 constexpr std::size_t kGroupsPerPart = 16;
@@ -54,7 +47,7 @@ void normals_block(const Rng& rng, std::size_t n, std::size_t block, float* z) {
     a[static_cast<Eigen::Index>(j)] = static_cast<float>((bits >> 40) + 1) * 0x1.0p-24f;
     b[static_cast<Eigen::Index>(j)] = static_cast<float>((bits >> 16) & 0xFFFFFFu) * 0x1.0p-24f;
   }
-  radius = (-2.0f * a.log()).sqrt();
+  radius = detail::sqrt_exact(-2.0f * a.log());
   angle = 6.2831853071795864f * b;
   out = radius * angle.cos();
   std::memcpy(z + i, out.data(), len * sizeof(float));

@@ -1,5 +1,7 @@
-// What both GEMM paths share: buffer growth, the matrix-vector cases (Eigen's GEMV) and
-// gemm_add's dispatch between them and the matrix-matrix kernel.
+// What the GEMM paths share: buffer growth, the matrix-vector cases (Eigen's GEMV, compiled
+// for baseline x86-64 like the rest of the library, so the same bits on every CPU), the
+// dispatch of every call to the path of the instruction set in use, and gemm_add's choice
+// between a matrix-vector product and the matrix-matrix kernel.
 #include "gemm.h"
 
 // GCC 12 warns about _mm512_undefined_ps inside its own AVX-512 headers (a false positive),
@@ -34,6 +36,55 @@ void gemv_add(Index m, Index k, const float* a, Index lda, bool ta, const float*
     cv.noalias() += ConstStridedMap(a, m, k, Eigen::OuterStride<>(lda)) * bv;
 }
 }  // namespace
+
+const GemmPath& gemm_path(Isa isa) {
+  switch (isa) {
+    case Isa::avx512:
+      return kAvx512Path;
+    case Isa::avx2:
+      return kAvx2Path;
+    case Isa::baseline:
+      break;
+  }
+  return kBaselinePath;
+}
+
+const GemmPath& active_gemm_path() {
+  static const GemmPath& path = gemm_path(active_isa());
+  return path;
+}
+
+PreparedA prepare_a(Index m, Index k, const float* a, Index lda, bool ta, std::vector<float>& storage) {
+  return active_gemm_path().prepare_a(m, k, a, lda, ta, storage);
+}
+
+PreparedA prepared_a_in(const std::vector<float>& storage, Index m, Index k) {
+  return active_gemm_path().prepared_a_in(storage, m, k);
+}
+
+PreparedB prepare_b(Index k, Index n, const float* b, Index ldb, bool tb, std::vector<float>& storage,
+                    int threads) {
+  return active_gemm_path().prepare_b(k, n, b, ldb, tb, storage, threads);
+}
+
+PreparedB prepared_b_in(const std::vector<float>& storage, Index k, Index n, const float* b, Index ldb, bool tb) {
+  return active_gemm_path().prepared_b_in(storage, k, n, b, ldb, tb);
+}
+
+std::size_t prepared_a_floats(Index m, Index k) { return active_gemm_path().prepared_a_floats(m, k); }
+
+std::size_t prepared_b_floats(Index k, Index n, bool tb) { return active_gemm_path().prepared_b_floats(k, n, tb); }
+
+std::size_t gemm_workspace(Index, Index n, Index k, bool tb) { return prepared_b_floats(k, n, tb); }
+
+void gemm(const PreparedA& a, const PreparedB& b, float* c, Index ldc, const Epilogue& epilogue, int threads) {
+  active_gemm_path().gemm_prepared(a, b, c, ldc, epilogue, threads);
+}
+
+void gemm(Index m, const float* a, Index lda, bool ta, const PreparedB& b, float* c, Index ldc,
+          const Epilogue& epilogue, int threads) {
+  active_gemm_path().gemm(m, a, lda, ta, b, c, ldc, epilogue, threads);
+}
 
 void grow(std::vector<float>& v, std::size_t n) {
   if (v.size() < n) v.resize(n);

@@ -1,23 +1,26 @@
 // The AVX-512 GEMM of gemm.h: a 12 x 32 register-blocked kernel (24 accumulators) over
 // A read in place (or from panels packed 12 rows at a time) and row-major B, in k blocks
-// of 256.
-#include "gemm.h"
-
-#if defined(__AVX512F__)
-
+// of 256. Compiled for AVX-512 by the target pragma below, which covers this file's own
+// functions only: the headers' inline functions and templates, included before it, stay
+// baseline code, so no copy of them the linker may keep for the whole library holds an
+// AVX-512 instruction. gemm.cc calls into it only on a CPU that has AVX-512.
 #include <immintrin.h>
 
 #include <algorithm>
 #include <cstdint>
+#include <vector>
 
+#include "gemm.h"
 #include "parallel.h"
 
 // GCC 12 warns about _mm512_undefined_ps inside its own AVX-512 intrinsics (a false
 // positive, raised where they are inlined)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC target("avx512f,fma")
 
 namespace xplore::nn::detail {
+namespace avx512 {
 namespace {
 
 constexpr Index kMr = 12;   // rows of c per kernel call
@@ -334,8 +337,6 @@ void run_blocks(RowRanges& job, int threads) {
   parallel_for(threads, static_cast<int>((blocks + job.blocks_per_part - 1) / job.blocks_per_part), job);
 }
 
-}  // namespace
-
 std::size_t prepared_a_floats(Index m, Index k) { return static_cast<std::size_t>(round_up(m, kMr) * k); }
 
 // rows of a transposed B: whole vectors, and off a multiple of 64 floats, where the
@@ -351,28 +352,28 @@ std::size_t prepared_b_floats(Index k, Index n, bool tb) {
   return static_cast<std::size_t>(k * prepared_b_ld(n) + kLanes);
 }
 
-std::size_t gemm_workspace(Index m, Index n, Index k, bool tb) {
-  (void)m;
-  return prepared_b_floats(k, n, tb);
-}
+PreparedA prepared_a_in(const std::vector<float>& storage, Index m, Index k) { return {storage.data(), 0, m, k}; }
 
 // panels at the very start of storage (not aligned: the kernel reads them a float at a
 // time), so prepared_a_in finds them again in a copy
 PreparedA prepare_a(Index m, Index k, const float* a, Index lda, bool ta, std::vector<float>& storage) {
-  grow(storage, prepared_a_floats(m, k));
+  grow(storage, avx512::prepared_a_floats(m, k));
   for (Index i0 = 0; i0 < m; i0 += kMr)
     pack_a(a, lda, ta, i0, std::min(kMr, m - i0), 0, k, storage.data() + i0 * k);
-  return prepared_a_in(storage, m, k);
+  return avx512::prepared_a_in(storage, m, k);
 }
 
-PreparedA prepared_a_in(const std::vector<float>& storage, Index m, Index k) { return {storage.data(), 0, m, k}; }
+PreparedB prepared_b_in(const std::vector<float>& storage, Index k, Index n, const float* b, Index ldb, bool tb) {
+  if (!tb) return {b, ldb, false, k, n};
+  return {align64(storage.data()), prepared_b_ld(n), false, k, n};
+}
 
 PreparedB prepare_b(Index k, Index n, const float* b, Index ldb, bool tb, std::vector<float>& storage, int threads) {
   if (!tb) return {b, ldb, false, k, n};
   // transpose b (n x k) into a k x n copy with 64-byte aligned rows, 16 x 16 tiles at a
   // time, a column of tiles per part
   const Index ld = prepared_b_ld(n);
-  grow(storage, prepared_b_floats(k, n, tb));
+  grow(storage, avx512::prepared_b_floats(k, n, tb));
   float* out = align64(storage.data());
   auto columns = [&](int part, int) {
     const Index j0 = static_cast<Index>(part) * kLanes;
@@ -397,15 +398,11 @@ PreparedB prepare_b(Index k, Index n, const float* b, Index ldb, bool tb, std::v
   };
   const double values = static_cast<double>(n) * static_cast<double>(k);
   parallel_for(values >= 32768 ? threads : 1, static_cast<int>((n + kLanes - 1) / kLanes), columns);
-  return prepared_b_in(storage, k, n, b, ldb, tb);
+  return avx512::prepared_b_in(storage, k, n, b, ldb, tb);
 }
 
-PreparedB prepared_b_in(const std::vector<float>& storage, Index k, Index n, const float* b, Index ldb, bool tb) {
-  if (!tb) return {b, ldb, false, k, n};
-  return {align64(storage.data()), prepared_b_ld(n), false, k, n};
-}
-
-void gemm(const PreparedA& a, const PreparedB& b, float* c, Index ldc, const Epilogue& epilogue, int threads) {
+void gemm_prepared(const PreparedA& a, const PreparedB& b, float* c, Index ldc, const Epilogue& epilogue,
+                   int threads) {
   RowRanges job{a.m, b.k, a.data, nullptr, 0, false, &b, c, ldc, epilogue, 0};
   run_blocks(job, threads);
 }
@@ -416,6 +413,11 @@ void gemm(Index m, const float* a, Index lda, bool ta, const PreparedB& b, float
   run_blocks(job, threads);
 }
 
-}  // namespace xplore::nn::detail
+}  // namespace
+}  // namespace avx512
 
-#endif  // __AVX512F__
+const GemmPath kAvx512Path{avx512::prepare_a,         avx512::prepared_a_in,     avx512::prepare_b,
+                           avx512::prepared_b_in,     avx512::prepared_a_floats, avx512::prepared_b_floats,
+                           avx512::gemm_prepared,     avx512::gemm};
+
+}  // namespace xplore::nn::detail

@@ -1,9 +1,9 @@
-// The GEMM of gemm.h where the CPU has no AVX-512: Eigen 3.4's own kernel, with packing
-// blocks in thread-local buffers so a warm product allocates nothing, and one blocking for
-// all row slabs of a product, so splitting its rows among threads changes no sum.
+// The baseline GEMM of gemm.h, for CPUs without AVX2 and FMA (or XPLORE_ISA=baseline):
+// Eigen 3.4's own kernel, compiled for baseline x86-64 (SSE2 multiplies and adds, no FMA,
+// so its sums are its own), with packing blocks in thread-local buffers so a warm product
+// allocates nothing, and one blocking for all row slabs of a product, so splitting its rows
+// among threads changes no sum.
 #include "gemm.h"
-
-#if !defined(__AVX512F__)
 
 // GCC 12 warns about _mm512_undefined_ps inside its own AVX-512 headers (a false positive),
 // and Eigen 3.4 has unused variables when it is not included as a system header
@@ -20,6 +20,7 @@
 #include "parallel.h"
 
 namespace xplore::nn::detail {
+namespace baseline {
 namespace {
 
 constexpr std::size_t kPad = EIGEN_DEFAULT_ALIGN_BYTES / sizeof(float);
@@ -103,28 +104,25 @@ struct Slabs {
   }
 };
 
-}  // namespace
-
 std::size_t prepared_a_floats(Index m, Index k) { return static_cast<std::size_t>(m * k); }
 std::size_t prepared_b_floats(Index, Index, bool) { return 0; }
-std::size_t gemm_workspace(Index, Index, Index, bool) { return 0; }
-
-// a row-major copy of op(a), so the result lives in storage like the AVX-512 path's panels
-PreparedA prepare_a(Index m, Index k, const float* a, Index lda, bool ta, std::vector<float>& storage) {
-  grow(storage, prepared_a_floats(m, k));
-  for (Index i = 0; i < m; ++i)
-    for (Index kk = 0; kk < k; ++kk) storage[static_cast<std::size_t>(i * k + kk)] = ta ? a[kk * lda + i] : a[i * lda + kk];
-  return prepared_a_in(storage, m, k);
-}
 
 PreparedA prepared_a_in(const std::vector<float>& storage, Index m, Index k) { return {storage.data(), k, m, k}; }
 
-PreparedB prepare_b(Index k, Index n, const float* b, Index ldb, bool tb, std::vector<float>& storage, int) {
-  return prepared_b_in(storage, k, n, b, ldb, tb);
+// a row-major copy of op(a), so the result lives in storage like the AVX-512 path's panels
+PreparedA prepare_a(Index m, Index k, const float* a, Index lda, bool ta, std::vector<float>& storage) {
+  grow(storage, baseline::prepared_a_floats(m, k));
+  for (Index i = 0; i < m; ++i)
+    for (Index kk = 0; kk < k; ++kk) storage[static_cast<std::size_t>(i * k + kk)] = ta ? a[kk * lda + i] : a[i * lda + kk];
+  return baseline::prepared_a_in(storage, m, k);
 }
 
 PreparedB prepared_b_in(const std::vector<float>&, Index k, Index n, const float* b, Index ldb, bool tb) {
   return {b, ldb, tb, k, n};
+}
+
+PreparedB prepare_b(Index k, Index n, const float* b, Index ldb, bool tb, std::vector<float>& storage, int) {
+  return baseline::prepared_b_in(storage, k, n, b, ldb, tb);
 }
 
 void gemm(Index m, const float* a, Index lda, bool ta, const PreparedB& b, float* c, Index ldc,
@@ -136,10 +134,16 @@ void gemm(Index m, const float* a, Index lda, bool ta, const PreparedB& b, float
   parallel_for(epilogue.dot_out ? 1 : threads, static_cast<int>((m + kRowsPerPart - 1) / kRowsPerPart), job);
 }
 
-void gemm(const PreparedA& a, const PreparedB& b, float* c, Index ldc, const Epilogue& epilogue, int threads) {
-  gemm(a.m, a.data, a.ld, false, b, c, ldc, epilogue, threads);
+void gemm_prepared(const PreparedA& a, const PreparedB& b, float* c, Index ldc, const Epilogue& epilogue,
+                   int threads) {
+  baseline::gemm(a.m, a.data, a.ld, false, b, c, ldc, epilogue, threads);
 }
 
-}  // namespace xplore::nn::detail
+}  // namespace
+}  // namespace baseline
 
-#endif  // !__AVX512F__
+const GemmPath kBaselinePath{baseline::prepare_a,         baseline::prepared_a_in,     baseline::prepare_b,
+                             baseline::prepared_b_in,     baseline::prepared_a_floats, baseline::prepared_b_floats,
+                             baseline::gemm_prepared,     baseline::gemm};
+
+}  // namespace xplore::nn::detail

@@ -5,14 +5,7 @@
 #include "gemm.h"
 #include "parallel.h"
 
-// GCC 12 warns about _mm512_undefined_ps inside its own AVX-512 headers (a false positive),
-// and Eigen 3.4 has unused variables when it is not included as a system header
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wunused-variable"
-#include <Eigen/Core>
-#pragma GCC diagnostic pop
+#include "blocks.h"
 
 #include <algorithm>
 #include <cmath>
@@ -53,8 +46,8 @@ using detail::grow;
 // scalar version rounds differently from the packet one, so results would change with
 // where malloc put a buffer and a resumed run could drift. Eigen's transcendental
 // functions therefore run on aligned fixed-size blocks only.
-constexpr Index kBlock = 64;
-using Block = Eigen::Array<float, kBlock, 1>;
+using detail::Block;
+using detail::kBlock;
 
 // x[0, n) = f(x) in blocks; f(in, out) writes out from in, both aligned blocks
 template <typename F>

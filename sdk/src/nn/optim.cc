@@ -2,18 +2,12 @@
 #include "xplore/nn/optim.h"
 
 #include "parallel.h"
+#include "xplore/nn/isa.h"
 
-// GCC 12 warns about _mm512_undefined_ps inside its own AVX-512 headers (a false positive),
-// and Eigen 3.4 has unused variables when it is not included as a system header
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wunused-variable"
-#include <Eigen/Core>
-#pragma GCC diagnostic pop
+#include "blocks.h"
 
 #include <algorithm>
-#if defined(__AVX512F__)
+#if defined(__x86_64__)
 #include <immintrin.h>
 // GCC 12: the same false positive inside its AVX-512 intrinsics, raised where they are inlined
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
@@ -27,11 +21,10 @@
 namespace xplore::nn {
 namespace {
 
-// The updates run on aligned fixed-size blocks so that every element takes Eigen's packet
-// path (its square root is not the scalar one); Eigen's loops over unaligned spans would
-// peel a head and tail into scalar code, and results would depend on buffer addresses.
-constexpr std::size_t kBlock = 64;
-using Block = Eigen::Array<float, kBlock, 1>;
+// The updates run on aligned fixed-size blocks (blocks.h), or on AVX-512 and AVX2 vectors
+// with the same operations in the same order: the same bits on every instruction set.
+using detail::Block;
+using detail::kBlock;
 
 void load_block(Block& b, const float* src, std::size_t len) {
   std::memcpy(b.data(), src, len * sizeof(float));
@@ -49,7 +42,7 @@ void check_sizes(const char* who, std::size_t state, std::size_t params, std::si
                                 " and " + std::to_string(grads));
 }
 
-#if defined(__AVX512F__)
+#if defined(__x86_64__)
 // One Adam step's constants and buffers
 struct AdamStep {
   float b1, b2, step_size, sqrt_correction2, eps;
@@ -60,8 +53,10 @@ struct AdamStep {
 };
 
 // Parameters [begin, end) of one step, 16 at a time, the tail under a mask: every element
-// takes the same instructions
-void adam_range(const AdamStep& job, std::size_t begin, std::size_t end) {
+// takes the same instructions, and the same operations in the same order as the blocks of
+// Eigen below (no FMA), so both give the same bits. Compiled for AVX-512 by its target
+// attribute, called only where the SDK's kernels run on AVX-512 (xplore/nn/isa.h).
+[[gnu::target("avx512f")]] void adam_range_avx512(const AdamStep& job, std::size_t begin, std::size_t end) {
   const __m512 vb1 = _mm512_set1_ps(job.b1), vb2 = _mm512_set1_ps(job.b2), va1 = _mm512_set1_ps(1.0f - job.b1),
                va2 = _mm512_set1_ps(1.0f - job.b2), vstep = _mm512_set1_ps(job.step_size),
                vc2 = _mm512_set1_ps(job.sqrt_correction2), veps = _mm512_set1_ps(job.eps);
@@ -83,6 +78,45 @@ void adam_range(const AdamStep& job, std::size_t begin, std::size_t end) {
     _mm512_mask_storeu_ps(params + i, k, p);
   }
 }
+
+// The same, 8 at a time (no FMA: the multiplies and adds of the other two); a tail of
+// fewer than 8 goes through a zero-padded copy, as AVX2's masked stores are slow
+[[gnu::target("avx2,fma")]] void adam_range_avx2(const AdamStep& job, std::size_t begin, std::size_t end) {
+  const __m256 vb1 = _mm256_set1_ps(job.b1), vb2 = _mm256_set1_ps(job.b2), va1 = _mm256_set1_ps(1.0f - job.b1),
+               va2 = _mm256_set1_ps(1.0f - job.b2), vstep = _mm256_set1_ps(job.step_size),
+               vc2 = _mm256_set1_ps(job.sqrt_correction2), veps = _mm256_set1_ps(job.eps);
+  float* __restrict params = job.params;
+  const float* __restrict grads = job.grads;
+  float* __restrict ms = job.m;
+  float* __restrict vs = job.v;
+  alignas(32) float tail[4][8];
+  for (std::size_t i = begin; i < end; i += 8) {
+    const std::size_t live = std::min<std::size_t>(8, end - i);
+    float *pp = params + i, *mp = ms + i, *vp = vs + i;
+    const float* gp = grads + i;
+    if (live < 8) {
+      for (auto& row : tail) std::fill(row, row + 8, 0.0f);
+      std::copy(pp, pp + live, tail[0]);
+      std::copy(gp, gp + live, tail[1]);
+      std::copy(mp, mp + live, tail[2]);
+      std::copy(vp, vp + live, tail[3]);
+      pp = tail[0], gp = tail[1], mp = tail[2], vp = tail[3];
+    }
+    const __m256 g = _mm256_loadu_ps(gp);
+    const __m256 m = _mm256_add_ps(_mm256_mul_ps(vb1, _mm256_loadu_ps(mp)), _mm256_mul_ps(va1, g));
+    const __m256 v = _mm256_add_ps(_mm256_mul_ps(vb2, _mm256_loadu_ps(vp)), _mm256_mul_ps(va2, _mm256_mul_ps(g, g)));
+    const __m256 denom = _mm256_add_ps(_mm256_div_ps(_mm256_sqrt_ps(v), vc2), veps);
+    const __m256 p = _mm256_sub_ps(_mm256_loadu_ps(pp), _mm256_div_ps(_mm256_mul_ps(vstep, m), denom));
+    _mm256_storeu_ps(mp, m);
+    _mm256_storeu_ps(vp, v);
+    _mm256_storeu_ps(pp, p);
+    if (live < 8) {
+      std::copy(tail[0], tail[0] + live, params + i);
+      std::copy(tail[2], tail[2] + live, ms + i);
+      std::copy(tail[3], tail[3] + live, vs + i);
+    }
+  }
+}
 #endif
 
 }  // namespace
@@ -101,20 +135,24 @@ void Adam::step(std::span<float> params, std::span<const float> grads) {
   const auto sqrt_correction2 = static_cast<float>(std::sqrt(correction2));
 
   const float b1 = config_.beta1, b2 = config_.beta2, eps = config_.eps;
-#if defined(__AVX512F__)
-  // parts of 4096 parameters (a multiple of 16), shared among the threads; each part runs
-  // in a function of its own over restrict pointers and values, so the loop keeps its
-  // constants in registers (a closure over references reloaded them all every 16 values,
-  // which made the step 2.5x slower)
-  const AdamStep job{b1, b2, step_size, sqrt_correction2, eps, params.data(), grads.data(), m_.data(), v_.data()};
-  const std::size_t n = m_.size();
-  constexpr std::size_t kPart = 4096;
-  auto part = [&](int index, int) {
-    const std::size_t begin = static_cast<std::size_t>(index) * kPart;
-    adam_range(job, begin, std::min(n, begin + kPart));
-  };
-  detail::parallel_for(n >= 4 * kPart ? threads_ : 1, static_cast<int>((n + kPart - 1) / kPart), part);
-#else
+#if defined(__x86_64__)
+  if (active_isa() != Isa::baseline) {
+    // parts of 4096 parameters (a multiple of 16), shared among the threads; each part runs
+    // in a function of its own over restrict pointers and values, so the loop keeps its
+    // constants in registers (a closure over references reloaded them all every 16 values,
+    // which made the step 2.5x slower)
+    const AdamStep job{b1, b2, step_size, sqrt_correction2, eps, params.data(), grads.data(), m_.data(), v_.data()};
+    const std::size_t n = m_.size();
+    constexpr std::size_t kPart = 4096;
+    auto part = [&](int index, int) {
+      const std::size_t begin = static_cast<std::size_t>(index) * kPart;
+      if (active_isa() == Isa::avx512) adam_range_avx512(job, begin, std::min(n, begin + kPart));
+      else adam_range_avx2(job, begin, std::min(n, begin + kPart));
+    };
+    detail::parallel_for(n >= 4 * kPart ? threads_ : 1, static_cast<int>((n + kPart - 1) / kPart), part);
+    return;
+  }
+#endif
   Block p, g, m, v;
   for (std::size_t i = 0; i < m_.size(); i += kBlock) {
     const std::size_t len = std::min(kBlock, m_.size() - i);
@@ -124,12 +162,11 @@ void Adam::step(std::span<float> params, std::span<const float> grads) {
     load_block(v, v_.data() + i, len);
     m = b1 * m + (1.0f - b1) * g;
     v = b2 * v + (1.0f - b2) * g.square();
-    p -= step_size * m / (v.sqrt() / sqrt_correction2 + eps);
+    p -= step_size * m / (detail::sqrt_exact(v) / sqrt_correction2 + eps);
     store_block(p, params.data() + i, len);
     store_block(m, m_.data() + i, len);
     store_block(v, v_.data() + i, len);
   }
-#endif
 }
 
 void Adam::save(ArchiveWriter& out, std::string_view name) const {
@@ -166,10 +203,10 @@ void RmsProp::step(std::span<float> params, std::span<const float> grads) {
       // centred: sqrt(E[g^2] - E[g]^2); the max(0) only guards rounding below zero
       load_block(mean, mean_.data() + i, len);
       mean = alpha * mean + (1.0f - alpha) * g;
-      denom = (sq - mean.square()).max(0.0f).sqrt() + eps;
+      denom = detail::sqrt_exact((sq - mean.square()).max(0.0f)) + eps;
       store_block(mean, mean_.data() + i, len);
     } else {
-      denom = sq.sqrt() + eps;
+      denom = detail::sqrt_exact(sq) + eps;
     }
     if (momentum > 0.0f) {
       load_block(mom, mom_.data() + i, len);

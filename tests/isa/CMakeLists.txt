@@ -1,0 +1,25 @@
+# The same numbers on every instruction set, thread count and build (issue 18): short runs
+# of TD3-CEM, QXplore and DDQN under XPLORE_ISA=avx512 (where the CPU has it) and avx2 at
+# 1, 2 and 3 threads, bit for bit, and the baseline path against itself. A build configured
+# with XPLORE_COMPARE_WITH=<another build's xplore> (the sanitizer build of
+# packaging/test.sh: RelWithDebInfo, -O1) also checks its runs against that build's.
+set(XPLORE_COMPARE_WITH "" CACHE FILEPATH "Another build's xplore whose runs this build's must match bit for bit")
+function(xplore_same_numbers_case name)
+  set(args ${PROJECT_SOURCE_DIR}/tests/cli/data/tiny.toml --set trainer.eval_every=500 ${ARGN})
+  add_test(NAME isa.same_numbers_${name}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/same_numbers.sh $<TARGET_FILE:xplore> ${CMAKE_CURRENT_BINARY_DIR}/${name} ${args})
+  set_tests_properties(isa.same_numbers_${name} PROPERTIES LABELS isa TIMEOUT 600)
+  if(XPLORE_COMPARE_WITH)
+    add_test(NAME isa.same_numbers_as_other_build_${name}
+      COMMAND ${CMAKE_COMMAND} -E env OTHER_XPLORE=$<TARGET_FILE:xplore>
+              ${CMAKE_CURRENT_SOURCE_DIR}/same_numbers.sh ${XPLORE_COMPARE_WITH} ${CMAKE_CURRENT_BINARY_DIR}/other_${name}
+              ${args})
+    set_tests_properties(isa.same_numbers_as_other_build_${name} PROPERTIES LABELS isa TIMEOUT 900)
+  endif()
+endfunction()
+set(pendulum --set trainer.total_steps=2000 --set learner.hidden=64)
+xplore_same_numbers_case(td3_cem ${pendulum})
+xplore_same_numbers_case(qxplore ${pendulum} "--set" "explorer={ id = \"qxplore-v1\" }")
+xplore_same_numbers_case(ddqn_minatar_breakout --set env.id=minatar/Breakout-v0 --set trainer.total_steps=3000
+  --set trainer.batch_size=32 "--set" "learner={ id = \"ddqn-v1\", hidden = 32, conv_filters = 8 }"
+  "--set" "explorer={ id = \"epsilon_greedy-v1\", decay_steps = 2000 }")
