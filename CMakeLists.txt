@@ -11,7 +11,6 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(XPLORE_NATIVE "Compile for this machine's instruction set (-march=native)" ON)
 option(XPLORE_BUILD_TESTS "Build the test suite" ON)
 
 include(GNUInstallDirs)
@@ -31,9 +30,12 @@ set(CMAKE_BUILD_RPATH_USE_ORIGIN ON)
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
-if(XPLORE_NATIVE)
-  add_compile_options(-march=native)
-endif()
+# One build for every x86-64: compiled for the baseline instruction set, the SDK's matrix
+# products carry AVX-512 and AVX2 kernels of their own and pick one at run time
+# (xplore/nn/isa.h). No contraction of a * b + c into an FMA the compiler may or may not
+# make: the same sources give the same bits under every optimisation level. And no errno
+# from the maths functions, which nothing reads, so a loop of square roots vectorises.
+add_compile_options(-ffp-contract=off -fno-math-errno)
 
 include(sdk/cmake/XploreHelpers.cmake)
 

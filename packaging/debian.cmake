@@ -10,8 +10,8 @@
 # files from there (packaging/stage_component.cmake); `cmake --install BUILD --component
 # xplore` (or sdk) installs the same files as the package.
 #
-# The packages hold the build as it is: configure with -DXPLORE_NATIVE=OFF for machines
-# whose CPU may differ from this one's (cluster nodes); cpack warns otherwise.
+# Every build is portable (baseline x86-64, with the SDK's kernels chosen at run time), so
+# the packages run on any x86-64 machine at its own vector width.
 
 set(_xplore_runtime_lib "/lib[^/]*[.]so[.][0-9][^/]*$")  # libxplore_sdk.so.0.1(.0), not the .so link
 set(_xplore_stage ${CMAKE_CURRENT_BINARY_DIR}/stage)
@@ -83,8 +83,7 @@ xplore_add_plugin() and xplore_add_conformance_tests().")
 set(CPACK_DEBIAN_SDK_PACKAGE_DEPENDS "xplore (= ${_xplore_deb_version}), libgtest-dev")
 set(CPACK_DEBIAN_SDK_PACKAGE_RECOMMENDS "cmake (>= 3.25), g++ (>= 4:12)")
 
-# read by cpack itself: warns where the packages are built for this machine's CPU only
-set(CPACK_XPLORE_NATIVE ${XPLORE_NATIVE})
+# read by cpack itself (cpack_project.cmake)
 set(CPACK_PROJECT_CONFIG_FILE ${CMAKE_CURRENT_LIST_DIR}/cpack_project.cmake)
 
 include(CPack)

@@ -30,7 +30,8 @@ asan=${XPLORE_ASAN_BUILD_DIR:-$root/build-asan}
 flags="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
 cmake -S "$root" -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" -DCMAKE_SHARED_LINKER_FLAGS="$flags" \
-  -DCMAKE_MODULE_LINKER_FLAGS="$flags" -DXPLORE_EXCLUDE_PLUGINS= >/dev/null
+  -DCMAKE_MODULE_LINKER_FLAGS="$flags" -DXPLORE_EXCLUDE_PLUGINS= \
+  -DXPLORE_COMPARE_WITH="${XPLORE_BUILD_DIR:-$root/build}/bin/xplore" >/dev/null
 targets=()
 for source in "$root"/tests/unit/*_test.cc; do
   name=$(basename "$source" .cc)
@@ -48,9 +49,12 @@ built=$((SECONDS - start))
 # cases of plugins not built here and epsilon-greedy's (QXplore's runs TD3-CEM too); those of
 # QXplore and of DDQN on MinAtar run, each a training run at 1 and 2 threads under ASan and
 # UBSan
-skip='^resume\.(sigkill_then_resume_matches|killed_three_times_(epsilon_greedy|rnd|dora|qxplore_single_policy|mujoco_half_cheetah|bullet_half_cheetah))$'
+# The same-numbers checks run here only against the Release build: this build's runs of
+# TD3-CEM, QXplore and DDQN must be its bits (issue 18: another optimisation level, and the
+# sanitizers' instrumentation, change no sum).
+skip='^(resume\.(sigkill_then_resume_matches|killed_three_times_(epsilon_greedy|rnd|dora|qxplore_single_policy|mujoco_half_cheetah|bullet_half_cheetah))|isa\.same_numbers_(td3_cem|qxplore|ddqn_minatar_breakout))$'
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=1 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir "$asan" -L '^(unit|kernel|loader|cli|resume)$' -E "$skip" --output-on-failure -j "$jobs" || status=$?
+  ctest --test-dir "$asan" -L '^(unit|kernel|loader|cli|resume|isa)$' -E "$skip" --output-on-failure -j "$jobs" || status=$?
 echo "sanitizers: ${#targets[@]} test programs built in ${built} s, run in $((SECONDS - start - built)) s (ASan + UBSan, $asan)"
 exit "$status"
