@@ -25,9 +25,17 @@ constexpr Index kLanes = 8;                    // floats per vector
 constexpr Index kNr = 2 * kLanes;              // columns of c per kernel call: two vectors
 constexpr Index kKc = 256;                     // k per pass, as gemm_avx512.cc's (the same sums)
 constexpr Index kMc = 40 * kMr;                // rows per pass over B's panels: their packed A (240 KiB) stays in L2
+constexpr Index kMinRowsToPackB = 4 * kMr;      // row blocks a packed panel of B must serve to pay for itself
 constexpr double kMinMacsPerThread = 1 << 20;  // a thread's least work: about 10 us
 
 Index round_up(Index x, Index to) { return (x + to - 1) / to * to; }
+
+// the first 32-byte aligned float at or after p
+template <typename Float>
+Float* align32(Float* p) {
+  const auto address = reinterpret_cast<std::uintptr_t>(p);
+  return reinterpret_cast<Float*>((address + 31) & ~std::uintptr_t(31));
+}
 
 // lanes [0, n) of a vector, for masked loads and stores (n clipped to [0, 8])
 __m256i lanes_mask(Index n) {
@@ -200,16 +208,28 @@ void tile_rows(Index kc, const APanel& a, const float* bj, Index ldb, const __m2
   else kernel<2, NV, kFull, false>(kc, a.p, a.step, bj, ldb, m, c, ldc, rows, store);
 }
 
-void tile(Index kc, const APanel& a, const PreparedB& b, Index k0, Index j, float* c, Index ldc, Index rows,
+// columns [j, j + 16) of c (fewer at the right edge) from B's panel bj (rows ldb apart)
+void tile(Index kc, const APanel& a, const float* bj, Index ldb, Index n, Index j, float* c, Index ldc, Index rows,
           const Store& store_at_0) {
-  const float* bj = b.data + k0 * b.ld + j;
   const Store store = at_column(store_at_0, j);
-  const Index left = b.n - j;
+  const Index left = n - j;
   const __m256i m[2] = {lanes_mask(left), lanes_mask(left - kLanes)};
-  if (left >= kNr) tile_rows<2, true>(kc, a, bj, b.ld, m, c + j, ldc, rows, store);
-  else if (left > kLanes) tile_rows<2, false>(kc, a, bj, b.ld, m, c + j, ldc, rows, store);
-  else if (left == kLanes) tile_rows<1, true>(kc, a, bj, b.ld, m, c + j, ldc, rows, store);
-  else tile_rows<1, false>(kc, a, bj, b.ld, m, c + j, ldc, rows, store);
+  if (left >= kNr) tile_rows<2, true>(kc, a, bj, ldb, m, c + j, ldc, rows, store);
+  else if (left > kLanes) tile_rows<2, false>(kc, a, bj, ldb, m, c + j, ldc, rows, store);
+  else if (left == kLanes) tile_rows<1, true>(kc, a, bj, ldb, m, c + j, ldc, rows, store);
+  else tile_rows<1, false>(kc, a, bj, ldb, m, c + j, ldc, rows, store);
+}
+
+// kc rows of B's 16-column panel at bj (rows ldb apart, `cols` of them there) into
+// contiguous rows of 16 (zeros past `cols`). B read in place has rows a multiple of 1 KiB
+// apart in the MLP's backward pass (256 x 256 weights), and then its panel's rows share a
+// few L1 sets and miss on every pass of a row block; a packed panel (16 KiB at kc 256) stays
+// in L1 for every row block of the range.
+void pack_b(const float* bj, Index ldb, Index kc, Index cols, float* panel) {
+  const __m256i m[2] = {lanes_mask(cols), lanes_mask(cols - kLanes)};
+  for (Index kk = 0; kk < kc; ++kk)
+    for (int v = 0; v < 2; ++v)
+      _mm256_store_ps(panel + kk * kNr + v * kLanes, _mm256_maskload_ps(bj + kk * ldb + v * kLanes, m[v]));
 }
 
 // Rows [i_begin, i_end) of c, every column, every k block, in 6-row blocks, kMc rows at a
@@ -236,7 +256,7 @@ struct RowRanges {
   void rows(Index i_begin, Index i_end) const {
     // an A given as it is is read in place, full 6-row blocks at least; a last block of
     // fewer rows is packed (zero rows below it), as is every block of a one-row product
-    static thread_local std::vector<float> own;
+    static thread_local std::vector<float> own, own_b;
     const Index tail = m == 1 ? 0 : m / kMr * kMr;
     for (Index k0 = 0; k0 < k; k0 += kKc) {
       const Index kc = std::min(kKc, k - k0);
@@ -265,19 +285,25 @@ struct RowRanges {
         kernel_one_row(kc, panel_of(0).p, *b, k0, c, store_of(0));
         continue;
       }
-      for (Index j = 0; j < b->n; j += kNr)
+      // a panel of B goes through every row block of the range: packed first where there
+      // are enough blocks to pay for the copy
+      const bool pack = i_end - i_begin >= kMinRowsToPackB;
+      if (pack) grow(own_b, static_cast<std::size_t>(kKc * kNr + kLanes));
+      float* packed = align32(own_b.data());
+      for (Index j = 0; j < b->n; j += kNr) {
+        const float* bj = b->data + k0 * b->ld + j;
+        Index ldb = b->ld;
+        if (pack) {
+          pack_b(bj, ldb, kc, std::min(kNr, b->n - j), packed);
+          bj = packed;
+          ldb = kNr;
+        }
         for (Index i0 = i_begin; i0 < i_end; i0 += kMr)
-          tile(kc, panel_of(i0), *b, k0, j, c + i0 * ldc, ldc, std::min(kMr, m - i0), store_of(i0));
+          tile(kc, panel_of(i0), bj, ldb, b->n, j, c + i0 * ldc, ldc, std::min(kMr, m - i0), store_of(i0));
+      }
     }
   }
 };
-
-// the first 32-byte aligned float at or after p
-template <typename Float>
-Float* align32(Float* p) {
-  const auto address = reinterpret_cast<std::uintptr_t>(p);
-  return reinterpret_cast<Float*>((address + 31) & ~std::uintptr_t(31));
-}
 
 void run_blocks(RowRanges& job, int threads) {
   if (job.m == 0 || job.b->n == 0) return;
