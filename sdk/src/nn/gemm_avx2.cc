@@ -1,9 +1,10 @@
 // The AVX2 + FMA GEMM of gemm.h: a 6 x 16 register-blocked kernel (12 accumulators, two B
 // vectors and a broadcast: 15 of the 16 registers) over A read in place (or from panels
-// packed 6 rows at a time) and row-major B, in k blocks of 256. It keeps the loop order of
-// gemm_avx512.cc with half-width vectors: every output value is the same chain of fused
-// multiply-adds, each k block's sum is added to c in the same order and the epilogue takes
-// the same steps, so the two paths give the same bits. Compiled for AVX2 and FMA by the
+// packed 6 rows at a time) and row-major B (its 16-column panels packed where they serve
+// enough rows), in k blocks of 256. It keeps the loop order of gemm_avx512.cc with
+// half-width vectors: every output value is the same chain of fused multiply-adds, each k
+// block's sum is added to c in the same order and the epilogue takes the same steps, so
+// the two paths give the same bits. Compiled for AVX2 and FMA by the
 // target pragma below, which covers this file's own functions only (see gemm_avx512.cc).
 #include <immintrin.h>
 
@@ -256,17 +257,18 @@ struct RowRanges {
   void rows(Index i_begin, Index i_end) const {
     // an A given as it is is read in place, full 6-row blocks at least; a last block of
     // fewer rows is packed (zero rows below it), as is every block of a one-row product
-    static thread_local std::vector<float> own, own_b;
+    // both on the stack (6 + 16 KiB), so no thread has a buffer to grow on its first chunk
+    float own[kMr * kKc];                 // the last block of A's rows, packed
+    alignas(32) float packed[kKc * kNr];  // B's panel, packed
     const Index tail = m == 1 ? 0 : m / kMr * kMr;
     for (Index k0 = 0; k0 < k; k0 += kKc) {
       const Index kc = std::min(kKc, k - k0);
       if (!panels && i_end > tail) {
-        grow(own, static_cast<std::size_t>(kMr * kKc));
-        pack_a(a, lda, ta, tail, m - tail, k0, kc, own.data());
+        pack_a(a, lda, ta, tail, m - tail, k0, kc, own);
       }
       auto panel_of = [&](Index i0) {
         if (panels) return APanel{panels + i0 * k + k0 * kMr, kMr, false};
-        if (i0 >= tail) return APanel{own.data(), kMr, false};
+        if (i0 >= tail) return APanel{own, kMr, false};
         return ta ? APanel{a + k0 * lda + i0, lda, false} : APanel{a + i0 * lda + k0, lda, true};
       };
       const bool first = k0 == 0, last = k0 + kc == k;
@@ -288,8 +290,6 @@ struct RowRanges {
       // a panel of B goes through every row block of the range: packed first where there
       // are enough blocks to pay for the copy
       const bool pack = i_end - i_begin >= kMinRowsToPackB;
-      if (pack) grow(own_b, static_cast<std::size_t>(kKc * kNr + kLanes));
-      float* packed = align32(own_b.data());
       for (Index j = 0; j < b->n; j += kNr) {
         const float* bj = b->data + k0 * b->ld + j;
         Index ldb = b->ld;

@@ -271,17 +271,17 @@ struct RowRanges {
   void rows(Index i_begin, Index i_end) const {
     // an A given as it is is read in place, full 12-row blocks at least; a last block of
     // fewer rows is packed (zero rows below it), as is every block of a one-row product
-    static thread_local std::vector<float> own;
+    // on the stack (12 KiB), so no thread has a buffer to grow on its first chunk
+    float own[kMr * kKc];
     const Index tail = m == 1 ? 0 : m / kMr * kMr;
     for (Index k0 = 0; k0 < k; k0 += kKc) {
       const Index kc = std::min(kKc, k - k0);
       if (!panels && i_end > tail) {
-        grow(own, static_cast<std::size_t>(kMr * kKc));  // the largest at once: a thread grows it once
-        pack_a(a, lda, ta, tail, m - tail, k0, kc, own.data());
+        pack_a(a, lda, ta, tail, m - tail, k0, kc, own);
       }
       auto panel_of = [&](Index i0) {
         if (panels) return APanel{panels + i0 * k + k0 * kMr, kMr, false};
-        if (i0 >= tail) return APanel{own.data(), kMr, false};
+        if (i0 >= tail) return APanel{own, kMr, false};
         return ta ? APanel{a + k0 * lda + i0, lda, false} : APanel{a + i0 * lda + k0, lda, true};
       };
       // biases once, on the first k block; ReLU, the mask and the dot once, on the last,

@@ -55,12 +55,17 @@ void run_gemm(Index rows, Index cols, Index depth, const float* lhs, Index lhs_s
   Product::run(rows, cols, depth, lhs, lhs_stride, rhs, rhs_stride, res, 1, res_stride, 1.0f, blocking, nullptr);
 }
 
-// Eigen's blocking for the whole product (rows of c are its nc)
+// Eigen's blocking for the whole product (rows of c are its nc), chosen as for a long k
+// whatever k is, then k blocks no longer than k: Eigen's own choice for a short k can
+// take bigger blocks than for a long one, and a warm product of a smaller batch (a
+// convolution's weight gradient, whose k is rows x positions) would grow the buffers
 void blocking_sizes(Index m, Index n, Index k, Index& kc, Index& mc, Index& nc) {
-  kc = k;
+  constexpr Index kLongK = 1 << 14;
+  kc = std::max(k, kLongK);
   mc = n;
   nc = m;
   Eigen::internal::computeProductBlockingSizes<float, float, 1>(kc, mc, nc, Index(1));
+  kc = std::min(kc, k);
 }
 
 struct Slabs {
@@ -129,7 +134,10 @@ void gemm(Index m, const float* a, Index lda, bool ta, const PreparedB& b, float
           const Epilogue& epilogue, int threads) {
   if (m == 0 || b.n == 0) return;
   Slabs job{m, a, lda, ta, &b, c, ldc, epilogue, 0, 0, 0};
-  if (b.k > 0) blocking_sizes(std::min(m, kRowsPerPart), b.n, b.k, job.kc, job.mc, job.nc);
+  // the blocking of a whole 64-row slab whatever m is: the same k blocks (so the same sums)
+  // for a row in a product of any size, and the same buffers, so a warm product of fewer
+  // rows allocates nothing
+  if (b.k > 0) blocking_sizes(kRowsPerPart, b.n, b.k, job.kc, job.mc, job.nc);
   // a dot takes the rows in order
   parallel_for(epilogue.dot_out ? 1 : threads, static_cast<int>((m + kRowsPerPart - 1) / kRowsPerPart), job);
 }
