@@ -53,12 +53,16 @@ set_tests_properties(learning.minatar_breakout_ddqn PROPERTIES LABELS learning T
 # half): on a 13 x 13 DeepSea with bsuite's per-cell action mapping, at the same dueling
 # double DQN, epsilon schedule per env step and budget of 30000 env steps (2308 episodes,
 # against the ~2^13 = 8192 that dithering needs), the final greedy evaluation collects the
-# +1 in >= 4 of 5 seeds with QXplore and with RND, and in <= 1 of 5 with epsilon-greedy.
-# Measured over seeds 1..30 (qxplore, epsilon-greedy) and 1..20 (rnd): 26/30, 20/20, 4/30;
-# seeds 1..5 give 5, 5 and 0. About 55 s of CPU for the three.
+# +1 in >= 6 of 10 seeds with QXplore, >= 4 of 5 with RND, and in <= 1 of 5 with
+# epsilon-greedy. Measured over seeds 1..30 (qxplore, epsilon-greedy) and 1..20 (rnd):
+# 26/30, 20/20, 4/30 with Eigen's AVX2 kernel; with the SDK's own AVX2 kernel (issue 18:
+# the same arithmetic in another order, so other trajectories) QXplore's is 23/30 (seeds 4,
+# 5, 10, 11, 13, 22 and 28 never find it), the same rate within the noise of 30 seeds, and
+# seeds 1..10 give 7. QXplore's bar is over 10 seeds because at a rate near 0.8 a bar of 4
+# of 5 fails one build in four on the luck of its bits alone. About 90 s of CPU for the three.
 add_test(NAME learning.deep_sea_qxplore
   COMMAND ${seeds} $<TARGET_FILE:xplore> ${PROJECT_SOURCE_DIR}/experiments/deep_sea/deep_sea_qxplore.toml
-          ${CMAKE_CURRENT_BINARY_DIR}/deep_sea_qxplore 1,2,3,4,5 0.9 4 5)
+          ${CMAKE_CURRENT_BINARY_DIR}/deep_sea_qxplore 1,2,3,4,5,6,7,8,9,10 0.9 6 10)
 set_tests_properties(learning.deep_sea_qxplore PROPERTIES LABELS learning TIMEOUT 900)
 add_test(NAME learning.deep_sea_rnd
   COMMAND ${seeds} $<TARGET_FILE:xplore> ${PROJECT_SOURCE_DIR}/experiments/deep_sea/deep_sea_rnd.toml
