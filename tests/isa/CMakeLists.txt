@@ -5,7 +5,7 @@
 # packaging/test.sh: RelWithDebInfo, -O1) also checks its runs against that build's.
 set(XPLORE_COMPARE_WITH "" CACHE FILEPATH "Another build's xplore whose runs this build's must match bit for bit")
 function(xplore_same_numbers_case name)
-  set(args ${PROJECT_SOURCE_DIR}/tests/cli/data/tiny.toml --set trainer.eval_every=500 ${ARGN})
+  set(args ${PROJECT_SOURCE_DIR}/tests/cli/data/tiny.toml --set trainer.eval_every=400 ${ARGN})
   add_test(NAME isa.same_numbers_${name}
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/same_numbers.sh $<TARGET_FILE:xplore> ${CMAKE_CURRENT_BINARY_DIR}/${name} ${args})
   set_tests_properties(isa.same_numbers_${name} PROPERTIES LABELS isa TIMEOUT 600)
@@ -17,9 +17,11 @@ function(xplore_same_numbers_case name)
     set_tests_properties(isa.same_numbers_as_other_build_${name} PROPERTIES LABELS isa TIMEOUT 900)
   endif()
 endfunction()
-set(pendulum --set trainer.total_steps=2000 --set learner.hidden=64)
+# long enough for the networks to move well away from their start (four evaluations), short
+# enough that all the runs of a case take under 15 s on 2 cores
+set(pendulum --set trainer.total_steps=1200 --set learner.hidden=64)
 xplore_same_numbers_case(td3_cem ${pendulum})
 xplore_same_numbers_case(qxplore ${pendulum} "--set" "explorer={ id = \"qxplore-v1\" }")
-xplore_same_numbers_case(ddqn_minatar_breakout --set env.id=minatar/Breakout-v0 --set trainer.total_steps=3000
+xplore_same_numbers_case(ddqn_minatar_breakout --set env.id=minatar/Breakout-v0 --set trainer.total_steps=1600
   --set trainer.batch_size=32 "--set" "learner={ id = \"ddqn-v1\", hidden = 32, conv_filters = 8 }"
-  "--set" "explorer={ id = \"epsilon_greedy-v1\", decay_steps = 2000 }")
+  "--set" "explorer={ id = \"epsilon_greedy-v1\", decay_steps = 1000 }")
