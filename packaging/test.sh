@@ -42,6 +42,9 @@ targets+=(kernel_test loader_test)
 # and the plugins of the SIGKILL-resume runs that go under the sanitizers: QXplore on
 # TD3-CEM and DDQN on MinAtar, each resumed at 2 threads (issue 17)
 targets+=(qxplore ddqn minatar)
+# and nn_bench, whose every workload runs at 1, 2 and 3 threads on every instruction set
+# (bench.nn_bench_every_workload_and_isa: issue 17's heap corruption was seen there)
+ninja -C "$asan" -t query nn_bench >/dev/null 2>&1 && targets+=(nn_bench)
 cmake --build "$asan" -j "$jobs" --target "${targets[@]}"
 built=$((SECONDS - start))
 # left out of the run: the 40k-step SIGKILL resume test (minutes under ASan; the
@@ -55,6 +58,6 @@ built=$((SECONDS - start))
 skip='^(resume\.(sigkill_then_resume_matches|killed_three_times_(epsilon_greedy|rnd|dora|qxplore_single_policy|mujoco_half_cheetah|bullet_half_cheetah))|isa\.same_numbers_(td3_cem|qxplore|ddqn_minatar_breakout))$'
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=1 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir "$asan" -L '^(unit|kernel|loader|cli|resume|isa)$' -E "$skip" --output-on-failure -j "$jobs" || status=$?
+  ctest --test-dir "$asan" -L '^(unit|kernel|loader|cli|resume|isa|bench)$' -E "$skip" --output-on-failure -j "$jobs" || status=$?
 echo "sanitizers: ${#targets[@]} test programs built in ${built} s, run in $((SECONDS - start - built)) s (ASan + UBSan, $asan)"
 exit "$status"

@@ -1,4 +1,5 @@
-# Google Benchmark programs: one executable per *_bench.cc, never run by CTest.
+# Google Benchmark programs: one executable per *_bench.cc. CTest never times them; one
+# test below only runs nn_bench's workloads briefly, for the sanitizers.
 find_package(benchmark QUIET)
 if(NOT benchmark_FOUND)
   message(STATUS "xplore: Google Benchmark (libbenchmark-dev) not found; tests/bench is not built")
@@ -39,4 +40,13 @@ if(TARGET mujoco AND TARGET td3_cem AND TARGET qxplore)
   target_compile_definitions(nn_bench PRIVATE XPLORE_PLUGIN_DIR="${XPLORE_PLUGIN_OUTPUT_DIR}"
                                               XPLORE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(nn_bench mujoco td3_cem qxplore)
+endif()
+
+# Every nn_bench workload, briefly, at 1, 2 and 3 threads on every instruction set this CPU
+# has (issue 17: the heap corruption one nn_bench run once hit). Cheap in a Release build;
+# the point is the sanitizer build of packaging/test.sh, which runs it under ASan + UBSan.
+if(TARGET nn_bench)
+  add_test(NAME bench.nn_bench_every_workload_and_isa
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/every_workload.sh $<TARGET_FILE:nn_bench>)
+  set_tests_properties(bench.nn_bench_every_workload_and_isa PROPERTIES LABELS bench TIMEOUT 900)
 endif()

@@ -16,6 +16,9 @@
 
 #include <time.h>
 
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -233,9 +236,32 @@ void BM_EnvStep(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 
-void thread_args(benchmark::internal::Benchmark* b) { b->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond); }
+// the thread counts every workload runs at: 1 and 2, or XPLORE_BENCH_THREADS (e.g. "1,2,3",
+// as the sanitizer run of tests/bench/CMakeLists.txt takes them)
+std::vector<std::int64_t> bench_threads() {
+  std::vector<std::int64_t> counts;
+  const char* env = std::getenv("XPLORE_BENCH_THREADS");
+  std::string list = env && *env ? env : "1,2";
+  for (std::size_t at = 0; at <= list.size();) {
+    const std::size_t comma = std::min(list.find(',', at), list.size());
+    const int n = std::atoi(list.substr(at, comma - at).c_str());
+    if (n < 1 || n > 64) {
+      std::fprintf(stderr, "nn_bench: XPLORE_BENCH_THREADS='%s': expected thread counts 1-64, comma-separated\n",
+                   list.c_str());
+      std::exit(2);
+    }
+    counts.push_back(n);
+    at = comma + 1;
+  }
+  return counts;
+}
 
-BENCHMARK(BM_Gemm)->ArgNames({"threads", "m"})->ArgsProduct({{1, 2}, {256, 8192}})->Unit(benchmark::kMicrosecond);
+void thread_args(benchmark::internal::Benchmark* b) {
+  b->ArgName("threads")->Unit(benchmark::kMillisecond);
+  for (const auto n : bench_threads()) b->Arg(n);
+}
+
+BENCHMARK(BM_Gemm)->ArgNames({"threads", "m"})->ArgsProduct({bench_threads(), {256, 8192}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_MlpTrainStep)->Apply(thread_args);
 BENCHMARK(BM_CemAct)->Apply(thread_args)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CemTargets)->Apply(thread_args);
