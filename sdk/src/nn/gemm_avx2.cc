@@ -316,8 +316,13 @@ void run_blocks(RowRanges& job, int threads) {
   const double macs = static_cast<double>(job.m) * static_cast<double>(job.b->n) * static_cast<double>(job.k);
   threads = std::min(threads, std::max(1, static_cast<int>(macs / kMinMacsPerThread)));
   if (job.epilogue.dot_out) threads = 1;  // a dot takes the rows in order
+  // parts of at most kMc rows, as many for every thread: a part packs each panel of B
+  // once for all its rows, so more parts than that would pack B more often for nothing
+  // (at 4 parts a thread, 256 rows at 2 threads packed B 8 times and ran slower than 1)
   const Index blocks = (job.m + kMr - 1) / kMr;
-  const Index parts = threads <= 1 ? 1 : std::min<Index>(blocks, 4 * threads);
+  const Index blocks_per_pass = kMc / kMr;
+  const Index parts =
+      threads <= 1 ? 1 : std::min<Index>(blocks, threads * ((blocks + threads * blocks_per_pass - 1) / (threads * blocks_per_pass)));
   job.blocks_per_part = (blocks + parts - 1) / parts;
   parallel_for(threads, static_cast<int>((blocks + job.blocks_per_part - 1) / job.blocks_per_part), job);
 }
