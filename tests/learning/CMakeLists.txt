@@ -1,6 +1,13 @@
 # Learning checks: fixed seeds and budgets, asserting the outcome.
 set(expect ${CMAKE_CURRENT_SOURCE_DIR}/expect_eval.sh)
 
+# the judge itself (issue 17, item 6): it refuses a missing, empty or column-less
+# metrics.csv and an empty cell, fails a value under the bar, and passes a real one; the
+# earlier awk passed the first three (its END overrode the exit 2)
+add_test(NAME selftest.expect_eval_fails_when_it_should
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_eval_fails_when_it_should.sh ${CMAKE_CURRENT_BINARY_DIR}/expect_eval_selftest)
+set_tests_properties(selftest.expect_eval_fails_when_it_should PROPERTIES LABELS selftest TIMEOUT 60)
+
 # TD3-CEM with Gaussian noise solves Pendulum-v1: mean return over 10 greedy episodes >= -200
 add_test(NAME learning.pendulum_td3_cem
   COMMAND ${expect} $<TARGET_FILE:xplore> ${PROJECT_SOURCE_DIR}/experiments/pendulum_td3_cem.toml
