@@ -5,6 +5,15 @@ add_test(NAME resume.sigkill_then_resume_matches
           --set trainer.total_steps=40000 --set trainer.eval_every=2000 --set trainer.checkpoint_every=5500
           --set learner.hidden=64)
 set_tests_properties(resume.sigkill_then_resume_matches PROPERTIES LABELS resume TIMEOUT 300)
+# ... and the same check refuses a run that never checkpoints (issue 17, item 6): the
+# earlier script killed it, resumed from step 0 and passed without restoring anything
+add_test(NAME selftest.kill_resume_needs_a_checkpoint
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/kill_resume.sh $<TARGET_FILE:xplore>
+          ${PROJECT_SOURCE_DIR}/tests/cli/data/tiny.toml ${CMAKE_CURRENT_BINARY_DIR}/selftest_no_checkpoint
+          --set trainer.total_steps=3000 --set trainer.eval_every=250 --set trainer.checkpoint_every=1000000)
+set_tests_properties(selftest.kill_resume_needs_a_checkpoint PROPERTIES LABELS selftest TIMEOUT 120
+  PASS_REGULAR_EXPRESSION "wrote no checkpoint before its end: nothing to resume from"
+  FAIL_REGULAR_EXPRESSION "metrics.csv identical")
 
 # damaged checkpoints (issue 9): the newest cut short, emptied or with a flipped byte is named
 # and skipped for the previous one, with metrics identical to an uninterrupted run; every

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Kills a run with SIGKILL at a random moment after its first checkpoint, resumes it, and
-# checks that its metrics.csv equals an uninterrupted run's (wall-clock columns aside).
+# checks that the resume restored a checkpoint (a resume from step 0 restores nothing, so
+# it fails the test) and that its metrics.csv equals an uninterrupted run's (wall-clock
+# columns aside).
 #   kill_resume.sh XPLORE MANIFEST WORK_DIR [--set k=v ...]
 set -euo pipefail
 xplore=$1 manifest=$2 work=$3
@@ -12,8 +14,10 @@ common=(--set trainer.progress=false "$@")
 reference=$(find "$work/reference" -name metrics.csv)
 
 rows_total=$(($(wc -l <"$reference") - 1))
+has_checkpoint() { compgen -G "$1/checkpoints/*.ckpt" >/dev/null; }
 # One attempt: start the run, kill it at a random moment after a random number of metrics
-# rows (the first checkpoint comes with row 1) plus a random fraction of a row's time.
+# rows, once a checkpoint exists (rows and checkpoints have their own periods), plus a
+# random fraction of a row's time.
 # Returns 1 when the run finished before the kill landed (a busy machine can stall the
 # poll); the caller then tries another moment.
 attempt() {
@@ -23,18 +27,24 @@ attempt() {
   target=$((2 + RANDOM % (rows_total * 2 / 3 - 2)))
   jitter=$(awk -v r="$RANDOM" 'BEGIN { printf "%.3f", (r % 100) / 1000.0 }')
   run_dir=""
+  local ready=false
   for _ in $(seq 1 3000); do
     metrics=$(find "$work/killed" -name metrics.csv 2>/dev/null | head -n 1 || true)
     if [[ -n $metrics ]]; then
       run_dir=$(dirname "$metrics")
-      (($(wc -l <"$metrics") - 1 >= target)) && break
+      (($(wc -l <"$metrics") - 1 >= target)) && has_checkpoint "$run_dir" && { ready=true; break; }
     fi
+    kill -0 "$pid" 2>/dev/null || break
     sleep 0.01
   done
-  sleep "$jitter"
-  if ! kill -9 "$pid" 2>/dev/null; then
+  $ready && sleep "$jitter"
+  if ! $ready || ! kill -9 "$pid" 2>/dev/null; then
     wait "$pid" 2>/dev/null || true
-    echo "attempt at row $target + ${jitter}s: the run finished before the kill"
+    local why=""
+    # a run checkpoints at its end too: one checkpoint in all means none to resume from
+    (($(grep -c '^.*checkpoint  step' "$run_dir/log.txt" 2>/dev/null || true) <= 1)) &&
+      why=" (it wrote no checkpoint before its end: nothing to resume from)"
+    echo "attempt at row $target + ${jitter}s: the run finished before the kill$why"
     return 1
   fi
 }
@@ -50,7 +60,10 @@ killed_rows=$(($(wc -l <"$run_dir/metrics.csv") - 1))
 echo "killed at row $target + ${jitter}s, with $killed_rows of $rows_total metrics rows written"
 
 "$xplore" resume "$run_dir" >"$work/resume.log"
-grep -m1 '^resume' "$work/resume.log"
+line=$(grep -m1 '^resume' "$work/resume.log" || true)
+echo "$line"
+[[ $line =~ \(step\ ([0-9]+)\) ]] && ((BASH_REMATCH[1] > 0)) ||
+  { echo "the resume restored no checkpoint: $line"; exit 1; }
 strip() { cut -d, -f1-4,7- "$1"; }  # drop wall_time_s and steps_per_s
 if diff <(strip "$reference") <(strip "$run_dir/metrics.csv") >"$work/diff.txt"; then
   echo "resumed run: metrics.csv identical to the uninterrupted run ($(($(wc -l <"$reference") - 1)) rows)"

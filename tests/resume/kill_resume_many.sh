@@ -20,13 +20,15 @@ rows_total=$(($(wc -l <"$reference") - 1))
 
 # rows_of DIR: metrics rows written so far (0 before the file exists)
 rows_of() { if [[ -f $1/metrics.csv ]]; then echo $(($(wc -l <"$1/metrics.csv") - 1)); else echo 0; fi; }
+has_checkpoint() { compgen -G "$1/checkpoints/*.ckpt" >/dev/null; }
 
 run_dir=""
 session=0
 killed=0
 finished=false
-# a session: start (or resume) the run, wait for a random later metrics row plus a random
-# fraction of a second, kill it; stop killing once a session finishes first
+# a session: start (or resume) the run, wait for a random later metrics row (and for a
+# checkpoint to exist, so every resume has something to restore) plus a random fraction
+# of a second, kill it; stop killing once a session finishes first
 while ((killed < kills)); do
   threads=$((1 + session % 2))
   session=$((session + 1))
@@ -45,7 +47,7 @@ while ((killed < kills)); do
       metrics=$(find "$work/killed" -name metrics.csv 2>/dev/null | head -n 1 || true)
       [[ -n $metrics ]] && run_dir=$(dirname "$metrics")
     fi
-    [[ -n $run_dir ]] && (($(rows_of "$run_dir") >= target)) && break
+    [[ -n $run_dir ]] && (($(rows_of "$run_dir") >= target)) && has_checkpoint "$run_dir" && break
     kill -0 "$pid" 2>/dev/null || break
     sleep 0.01
   done
@@ -67,6 +69,10 @@ if ! $finished; then
   echo "last session ($threads thread(s)): $(grep -m1 '^resume' "$work/last.log")"
 fi
 ((killed >= 2)) || fail "only $killed kills landed; lengthen the run"
+# every kill was followed by a resume, and each must have restored a checkpoint: a resume
+# from step 0 would make the comparison below pass without testing a restore
+restored=$(cat "$work"/session*.log "$work"/last.log 2>/dev/null | grep -c '^resume .*(step [1-9][0-9]*)' || true)
+((restored >= killed)) || fail "$killed kills but only $restored resumes restored a checkpoint"
 sessions=$(grep -c '^session: ' "$run_dir/log.txt")
 if diff <(strip "$reference") <(strip "$run_dir/metrics.csv") >"$work/diff.txt"; then
   echo "ok: killed $killed times, $sessions sessions at 1 and 2 threads; metrics.csv identical to the uninterrupted run ($rows_total rows)"
