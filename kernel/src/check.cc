@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "components.h"
+#include "manifest.h"
 #include "xplore/testing/conformance.h"
 
 namespace fs = std::filesystem;
@@ -15,6 +16,12 @@ namespace xplore::kernel {
 namespace {
 
 Params defaults(const ComponentRef& ref) { return apply_schema(ref.entry->schema, Params{}); }
+
+// The parameters a checked component gets: its defaults, with the command line's --set
+// values (validated against its schema, so an unknown key or a bad value is refused).
+Params checked_params(const ComponentRef& ref, const Section& overrides) {
+  return validate(overrides, ref.entry->schema, "xplore check (" + ref.entry->id + ")");
+}
 
 LearnerContext learner_context(const EnvSpec& spec, std::uint64_t seed, const std::string& name) {
   return LearnerContext{spec, Rng(seed).derive(name), 1, name};
@@ -32,18 +39,18 @@ std::optional<ComponentRef> learner_for(const PluginLoader& loader, const EnvSpe
   return std::nullopt;
 }
 
-void add_learner_cases(const ComponentRef& ref, int& problems) {
+void add_learner_cases(const ComponentRef& ref, const Params& params, int& problems) {
   int accepted = 0;
   for (const auto& [spec_name, spec] : testing::standard_specs()) {
     try {
-      make_learner(ref, defaults(ref), learner_context(spec, 0, "learner"));
+      make_learner(ref, params, learner_context(spec, 0, "learner"));
     } catch (const std::exception& e) {
       std::printf("note  %s does not take %s: %s\n", ref.entry->id.c_str(), spec_name.c_str(), e.what());
       continue;
     }
     ++accepted;
-    testing::add_learner_case({ref.entry->id + " on " + spec_name, spec, [ref, spec](std::uint64_t seed) {
-                                 return make_learner(ref, defaults(ref), learner_context(spec, seed, "learner"));
+    testing::add_learner_case({ref.entry->id + " on " + spec_name, spec, [ref, params, spec](std::uint64_t seed) {
+                                 return make_learner(ref, params, learner_context(spec, seed, "learner"));
                                }});
   }
   if (accepted == 0) {
@@ -52,7 +59,7 @@ void add_learner_cases(const ComponentRef& ref, int& problems) {
   }
 }
 
-void add_explorer_cases(const ComponentRef& ref, const PluginLoader& loader, int& problems) {
+void add_explorer_cases(const ComponentRef& ref, const Params& params, const PluginLoader& loader, int& problems) {
   int accepted = 0;
   for (const auto& [spec_name, spec] : testing::standard_specs()) {
     auto learner_ref = learner_for(loader, spec);
@@ -61,7 +68,7 @@ void add_explorer_cases(const ComponentRef& ref, const PluginLoader& loader, int
       continue;
     }
     const std::size_t batch_size = 16;
-    auto make_rig = [ref, lref = *learner_ref, spec, batch_size](std::uint64_t seed) {
+    auto make_rig = [ref, params, lref = *learner_ref, spec, batch_size](std::uint64_t seed) {
       testing::ExplorerRig rig;
       rig.learner = make_learner(lref, defaults(lref), learner_context(spec, seed, "learner"));
       ExplorerContext ctx;
@@ -78,7 +85,7 @@ void add_explorer_cases(const ComponentRef& ref, const PluginLoader& loader, int
         extra->push_back(l);
         return l;
       };
-      auto explorer = make_explorer(ref, defaults(ref), ctx);
+      auto explorer = make_explorer(ref, params, ctx);
       // the rig keeps the explorer's extra learners alive with it
       rig.explorer = std::shared_ptr<Explorer>(explorer.get(), [explorer, extra](Explorer*) {});
       return rig;
@@ -101,7 +108,8 @@ void add_explorer_cases(const ComponentRef& ref, const PluginLoader& loader, int
 
 }  // namespace
 
-int run_check(const std::string& target, PluginLoader& loader, const std::vector<std::string>& gtest_args) {
+int run_check(const std::string& target, PluginLoader& loader, const std::vector<std::string>& gtest_args,
+              const Section& overrides) {
   std::vector<ComponentRef> chosen;
   const bool is_file = target.find('/') != std::string::npos && (fs::exists(target) || target.ends_with(".so"));
   if (is_file) {
@@ -145,12 +153,22 @@ int run_check(const std::string& target, PluginLoader& loader, const std::vector
   for (const auto& ref : chosen) {
     std::printf("check %s %s (plugin %s %s)\n", component_kind_name(ref.entry->kind), ref.entry->id.c_str(),
                 ref.plugin->name.c_str(), ref.plugin->version.c_str());
+    Params params;
+    try {
+      params = checked_params(ref, overrides);
+    } catch (const ManifestError& e) {
+      std::printf("FAIL  %s\n", e.what());
+      ++problems;
+      continue;
+    }
+    for (const auto& [key, entry] : overrides.params.entries())
+      std::printf("      with %s = %s\n", key.c_str(), format_param_value(params.entries().at(key).value).c_str());
     switch (ref.entry->kind) {
       case ComponentKind::env:
-        testing::add_env_case({ref.entry->id, [ref] { return make_env(ref, defaults(ref), EnvContext{"check"}); }});
+        testing::add_env_case({ref.entry->id, [ref, params] { return make_env(ref, params, EnvContext{"check"}); }});
         break;
-      case ComponentKind::learner: add_learner_cases(ref, problems); break;
-      case ComponentKind::explorer: add_explorer_cases(ref, loader, problems); break;
+      case ComponentKind::learner: add_learner_cases(ref, params, problems); break;
+      case ComponentKind::explorer: add_explorer_cases(ref, params, loader, problems); break;
     }
   }
   std::printf("\n");

@@ -70,9 +70,9 @@ commands:
   sweep status SWEEP.toml|SWEEP_DIR
                           runs done, running, interrupted, failed; outcomes per variant
   plugins                 list every plugin and component with its parameters
-  check ID_OR_PLUGIN_FILE [GTEST_FLAGS]
+  check ID_OR_PLUGIN_FILE [--set KEY=VALUE]... [GTEST_FLAGS]
                           run the conformance suites on one component or on every
-                          component of a plugin file
+                          component of a plugin file, at its defaults or the --set values
   version                 print the kernel and SDK versions
 
 options for every command:
@@ -649,11 +649,18 @@ int cmd_report(const CommandLine& cl) {
 
 int cmd_check(const CommandLine& cl) {
   if (cl.positional.size() != 1) {
-    std::fprintf(stderr, "usage: xplore check ID_OR_PLUGIN_FILE [GTEST_FLAGS]\n");
+    std::fprintf(stderr, "usage: xplore check ID_OR_PLUGIN_FILE [--set KEY=VALUE]... [GTEST_FLAGS]\n");
+    return kExitUsage;
+  }
+  Section overrides;
+  try {
+    overrides = parameter_overrides(cl.overrides, "check");
+  } catch (const ManifestError& e) {
+    std::fprintf(stderr, "xplore check: %s\n", e.what());
     return kExitUsage;
   }
   PluginLoader loader = load_plugins(as_paths(cl.plugin_paths), cl.allow_writable_plugins);
-  return run_check(cl.positional[0], loader, cl.passthrough);
+  return run_check(cl.positional[0], loader, cl.passthrough, overrides);
 }
 
 }  // namespace

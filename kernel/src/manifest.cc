@@ -125,13 +125,8 @@ toml::table load_with_includes(const fs::path& file, std::vector<fs::path>& stac
   return result;
 }
 
-void apply_override(toml::table& root, const std::string& text) {
-  const auto eq = text.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw ManifestError("--set " + text + ": expected section.key=value");
-  const std::string path = text.substr(0, eq);
-  const std::string value = text.substr(eq + 1);
-  const std::string source = "--set " + text;
+// The value of an override as the table {v = value}, whose key's source is `source`.
+toml::table parse_override_value(const std::string& value, const std::string& source) {
   toml::table parsed;
   try {
     parsed = toml::parse("v = " + value, source);
@@ -142,6 +137,17 @@ void apply_override(toml::table& root, const std::string& text) {
     parsed = toml::parse("v = \"\"", source);
     parsed.insert_or_assign("v", toml::value<std::string>(value));
   }
+  return parsed;
+}
+
+void apply_override(toml::table& root, const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ManifestError("--set " + text + ": expected section.key=value");
+  const std::string path = text.substr(0, eq);
+  const std::string value = text.substr(eq + 1);
+  const std::string source = "--set " + text;
+  toml::table parsed = parse_override_value(value, source);
   const auto dot = path.find('.');
   if (dot == std::string::npos) {
     // a whole section given as an inline table replaces that section
@@ -272,6 +278,24 @@ Manifest load_manifest(const fs::path& file, const std::vector<std::string>& ove
     }
   }
   return m;
+}
+
+Section parameter_overrides(const std::vector<std::string>& sets, const std::string& name) {
+  toml::table t;
+  for (const auto& text : sets) {
+    const auto eq = text.find('=');
+    const std::string key = eq == std::string::npos ? "" : text.substr(0, eq);
+    if (key.empty() || key.find('.') != std::string::npos)
+      throw ManifestError("--set " + text + ": expected key=value, a parameter of the component (e.g. hidden=64)");
+    toml::table parsed = parse_override_value(text.substr(eq + 1), "--set " + text);
+    t.erase(key);
+    t.insert(toml::key(key, parsed.begin()->first.source()), std::move(*parsed.get("v")));
+  }
+  Section s;
+  s.name = name;
+  s.present = !sets.empty();
+  s.params = to_params(t, name);
+  return s;
 }
 
 Params validate(const Section& section, const ParamSchema& schema, const std::string& what) {

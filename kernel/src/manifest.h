@@ -41,6 +41,11 @@ struct Manifest {
 // against schemas by `validate`.
 Manifest load_manifest(const std::filesystem::path& file, const std::vector<std::string>& overrides);
 
+// Parameters typed on the command line as "key=value" (the value in TOML syntax, a bare
+// word a string, as in overrides), for one component: a Section `name` whose keys name
+// the overrides they came from. `validate` applies a component's schema to it.
+Section parameter_overrides(const std::vector<std::string>& sets, const std::string& name);
+
 // Applies a schema to a section: unknown keys are errors with did-you-mean and the list
 // of known keys; types and ranges are checked; defaults filled in. `what` names the
 // section in messages, e.g. "[learner] (td3_cem-v1)".

@@ -1,6 +1,8 @@
 // A test plugin with a learner and an explorer that each inject one fault on purpose, at
 // a chosen step, so the kernel's attribution can be checked: an exception from any call,
-// a non-finite action, TD error, batch reward or loss, a factory that hangs. Without a
+// a non-finite action, TD error, batch reward or loss, a factory that hangs; and two
+// that only the conformance suites can see (an update that learns nothing, a make_batch
+// that writes nothing), so those suites are shown to fail them. Without a
 // fault both are small but real: a linear Q-function with a linear tanh policy trained by
 // TD, and a one-actor explorer that adds Gaussian noise to the learner's greedy action
 // and asks the learner for TD errors, as QXplore does.
@@ -45,8 +47,11 @@ class FaultyLearner : public Learner {
         act_dim_(ctx.spec.action.dim()),
         q_(obs_dim_ + act_dim_ + 1, 0.0f),
         w_(act_dim_ * obs_dim_, 0.0f) {
+    // a tanh policy gives continuous actions
+    if (!ctx.spec.action.is_box()) throw std::invalid_argument("fault/FaultyLearner-v0 needs a box action space");
     Rng rng = ctx.rng;
     for (float& x : w_) x = rng.uniform(-0.1f, 0.1f);
+    for (float& x : q_) x = rng.uniform(-0.1f, 0.1f);
   }
   void act(std::span<const float> obs, ActMode, std::span<float> action) override {
     if (faulty("act_throw")) throw std::runtime_error("injected fault: act_throw");
@@ -56,6 +61,7 @@ class FaultyLearner : public Learner {
   void update(const Batch& b) override {
     ++updates_;
     if (faulty("update_throw")) throw std::runtime_error("injected fault: update_throw");
+    if (faulty("update_noop")) return;  // learns nothing: the conformance suite must fail it
     std::vector<float> delta(b.size());
     td(b, delta);
     double loss = 0;
@@ -137,7 +143,10 @@ class FaultyExplorer : public Explorer {
  public:
   FaultyExplorer(const Params& p, const ExplorerContext& ctx)
       : fault_(p.get_string("fault")), at_step_(p.get_int("at_step")), learner_(ctx.learner), rng_(ctx.rng),
-        td_(ctx.batch_size), batch_(ctx.batch_size, ctx.spec.observation.dim(), ctx.spec.action.dim()) {}
+        td_(ctx.batch_size), batch_(ctx.batch_size, ctx.spec.observation.dim(), ctx.spec.action.dim()) {
+    // Gaussian noise is for continuous actions
+    if (!ctx.spec.action.is_box()) throw std::invalid_argument("fault/FaultyExplorer-v0 needs a box action space");
+  }
   int num_actors() const override { return 1; }
   void act(int, std::span<const float> obs, std::span<float> action) override {
     const std::int64_t step = observed_ + 1;  // act comes before this iteration's observe
@@ -152,6 +161,7 @@ class FaultyExplorer : public Explorer {
   }
   void make_batch(std::span<ReplayBuffer* const> streams, Batch& batch) override {
     if (faulty("make_batch_throw", observed_)) throw std::runtime_error("injected fault: make_batch_throw");
+    if (faulty("make_batch_blank", observed_)) return;  // writes nothing: the conformance suite must fail it
     sample_uniform(*streams[0], rng_, batch);
     if (faulty("batch_inf_reward", observed_)) batch.reward()[3] = std::numeric_limits<float>::infinity();
   }
@@ -199,7 +209,7 @@ class FaultyExplorer : public Explorer {
 XPLORE_PLUGIN("faulty_agents", "1.0.0", registry) {
   ParamSchema learner;
   add_fault_params(learner, {"act_throw", "act_nan", "update_throw", "td_error_throw", "td_error_nan", "loss_nan",
-                             "save_throw"});
+                             "save_throw", "update_noop"});
   registry.add_learner("fault/FaultyLearner-v0", "a linear TD learner with one injected fault", learner,
                        [](const Params& p, const LearnerContext& ctx) -> std::unique_ptr<Learner> {
                          hang_if(p);
@@ -207,7 +217,7 @@ XPLORE_PLUGIN("faulty_agents", "1.0.0", registry) {
                        });
   ParamSchema explorer;
   add_fault_params(explorer, {"act_throw", "act_nan", "observe_throw", "make_batch_throw", "batch_inf_reward",
-                              "update_throw", "save_throw"});
+                              "update_throw", "save_throw", "make_batch_blank"});
   registry.add_explorer("fault/FaultyExplorer-v0", "greedy + Gaussian noise with one injected fault", explorer,
                         [](const Params& p, const ExplorerContext& ctx) -> std::unique_ptr<Explorer> {
                           hang_if(p);

@@ -1,6 +1,7 @@
 // The Explorer conformance suite: actors, batches, determinism and save/load.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <vector>
@@ -28,6 +29,8 @@ struct World {
   std::vector<ReplayBuffer*> views;
   Batch batch;
   Rng data;
+  // every transition added to a stream, as obs, action, next_obs, terminated
+  std::vector<std::vector<float>> added;
 
   World(const ExplorerCase& c, std::uint64_t seed) : rig(c.make(seed)), data(seed + 1000) {
     const auto& spec = c.spec;
@@ -52,6 +55,7 @@ struct World {
         trace.insert(trace.end(), action.begin(), action.end());
         const bool term = one.terminated()[0] > 0.5f;
         streams[a]->add(one.obs(0), action, one.reward()[0], one.next_obs(0), term);
+        added.push_back(row(one.obs(0), action, one.next_obs(0), term ? 1.0f : 0.0f));
         TransitionView t{one.obs(0), action, one.reward()[0], one.next_obs(0), term, false};
         rig.explorer->observe(a, t);
       }
@@ -62,6 +66,15 @@ struct World {
       rig.explorer->update(views);
     }
     return trace;
+  }
+
+  static std::vector<float> row(std::span<const float> obs, std::span<const float> action,
+                                std::span<const float> next_obs, float terminated) {
+    std::vector<float> r(obs.begin(), obs.end());
+    r.insert(r.end(), action.begin(), action.end());
+    r.insert(r.end(), next_obs.begin(), next_obs.end());
+    r.push_back(terminated);
+    return r;
   }
 };
 
@@ -97,6 +110,30 @@ TEST_P(ExplorerConformance, batches_full_and_rewards_finite) {
   Metrics m;
   w.rig.explorer->report(m);
   for (const auto& [name, value] : m.values()) EXPECT_TRUE(std::isfinite(value)) << "metric " << name;
+}
+
+// make_batch fills every row from the actors' streams: a batch that starts as NaN in every
+// field must come back with each row's observation, action, next observation and
+// termination those of a transition the streams hold, and a finite reward
+TEST_P(ExplorerConformance, make_batch_writes_every_row_from_the_streams) {
+  World w(GetParam(), 6);
+  w.drive(GetParam().spec, 10);
+  Batch& b = w.batch;
+  const float nan = std::nanf("");
+  const std::size_t obs = b.obs_dim(), act = b.act_dim();
+  std::fill(b.obs_data(), b.obs_data() + b.size() * obs, nan);
+  std::fill(b.action_data(), b.action_data() + b.size() * act, nan);
+  std::fill(b.next_obs_data(), b.next_obs_data() + b.size() * obs, nan);
+  std::fill(b.reward().begin(), b.reward().end(), nan);
+  std::fill(b.terminated().begin(), b.terminated().end(), nan);
+  w.rig.explorer->make_batch(w.views, b);
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    ASSERT_TRUE(std::isfinite(b.reward()[i])) << "row " << i << ": reward not written (or not finite)";
+    const auto r = World::row(b.obs(i), b.action(i), b.next_obs(i), b.terminated()[i]);
+    const bool held = std::find(w.added.begin(), w.added.end(), r) != w.added.end();
+    ASSERT_TRUE(held) << "row " << i << " of " << b.size()
+                      << " is no transition of the streams (a field was left unwritten or changed)";
+  }
 }
 
 TEST_P(ExplorerConformance, deterministic_for_a_seed) {

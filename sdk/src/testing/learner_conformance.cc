@@ -89,6 +89,21 @@ TEST_P(LearnerConformance, updates_and_td_errors_finite_on_random_batches) {
   for (const auto& [name, value] : m.values()) EXPECT_TRUE(std::isfinite(value)) << "metric " << name;
 }
 
+// update learns from its batches: ten updates change the learner's TD errors on a probe
+// batch, and ten on other batches change them otherwise (an update that does nothing, or
+// that ignores its batch, fails)
+TEST_P(LearnerConformance, update_learns_from_its_batches) {
+  auto untrained = GetParam().make(9);
+  auto trained = GetParam().make(9);
+  auto trained_otherwise = GetParam().make(9);
+  train(*trained, batches(80, 10));
+  train(*trained_otherwise, batches(180, 10));
+  const auto before = td(*untrained);
+  const auto after = td(*trained);
+  EXPECT_NE(before, after) << "10 updates left every TD error as it was: update learned nothing";
+  EXPECT_NE(after, td(*trained_otherwise)) << "training on other batches gave the same TD errors: update ignores its batch";
+}
+
 TEST_P(LearnerConformance, deterministic_for_a_seed) {
   auto a = GetParam().make(5);
   auto b = GetParam().make(5);

@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# The conformance suites fail what they should (issue 17, item 6): `xplore check` on the
+# faulty-agents plugin passes its learner and explorer as they are, and fails each with a
+# fault that only a conformance suite can see, naming the test that caught it:
+#   conformance_catches.sh XPLORE FAULT_PLUGIN_DIR WORK_DIR
+set -uo pipefail
+xplore=$1 plugins=$2 work=$3
+rm -rf "$work" && mkdir -p "$work"
+failures=0
+# expect ID FAULT WANTED_STATUS [TEST_THAT_MUST_FAIL]
+expect() {
+  local id=$1 fault=$2 want=$3 test=${4:-}
+  local out=$work/${id//\//_}_$fault.out
+  "$xplore" check "$id" --plugin-path "$plugins" --set fault="$fault" --set at_step=1 --set warmup_steps=0 >"$out" 2>&1
+  local got=$?
+  if ((got != want)); then
+    echo "FAIL $id with fault=$fault: exit $got, wanted $want"; tail -n 20 "$out"; failures=$((failures + 1)); return
+  fi
+  if [[ -n $test ]] && ! grep -E "^FAIL .*$test" "$out" >/dev/null; then
+    echo "FAIL $id with fault=$fault: failed, but not in $test"; grep '^FAIL' "$out"; failures=$((failures + 1)); return
+  fi
+  echo "ok   $id with fault=$fault: exit $got${test:+, caught by $test} ($(tail -n 1 "$out"))"
+}
+expect fault/FaultyLearner-v0 none 0
+expect fault/FaultyLearner-v0 update_noop 1 update_learns_from_its_batches
+expect fault/FaultyExplorer-v0 none 0
+expect fault/FaultyExplorer-v0 make_batch_blank 1 make_batch_writes_every_row_from_the_streams
+((failures == 0)) || { echo "$failures case(s) judged wrongly"; exit 1; }
