@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The conformance suites fail what they should (issue 17, item 6): `xplore check` on the
-# faulty-agents plugin passes its learner and explorer as they are, and fails each with a
+# fault plugins passes their env, learner and explorer as they are, and fails each with a
 # fault that only a conformance suite can see, naming the test that caught it:
 #   conformance_catches.sh XPLORE FAULT_PLUGIN_DIR WORK_DIR
 set -uo pipefail
@@ -11,7 +11,9 @@ failures=0
 expect() {
   local id=$1 fault=$2 want=$3 test=${4:-}
   local out=$work/${id//\//_}_$fault.out
-  "$xplore" check "$id" --plugin-path "$plugins" --set fault="$fault" --set at_step=1 --set warmup_steps=0 >"$out" 2>&1
+  local at=(--set at_step=1)
+  [[ $id == */Faulty-v0 ]] || at+=(--set warmup_steps=0)
+  "$xplore" check "$id" --plugin-path "$plugins" --set fault="$fault" "${at[@]}" >"$out" 2>&1
   local got=$?
   if ((got != want)); then
     echo "FAIL $id with fault=$fault: exit $got, wanted $want"; tail -n 20 "$out"; failures=$((failures + 1)); return
@@ -21,6 +23,9 @@ expect() {
   fi
   echo "ok   $id with fault=$fault: exit $got${test:+, caught by $test} ($(tail -n 1 "$out"))"
 }
+# random actions end every episode early, so only the constant ones reach the limit
+expect fault/Faulty-v0 none 0
+expect fault/Faulty-v0 jittery_terminates_never_truncates 1 truncates_at_the_limit
 expect fault/FaultyLearner-v0 none 0
 expect fault/FaultyLearner-v0 update_noop 1 update_learns_from_its_batches
 expect fault/FaultyExplorer-v0 none 0

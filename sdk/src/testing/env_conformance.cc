@@ -1,6 +1,7 @@
 // The Env conformance suite: Gymnasium's check_env, ported to Xplore's interface.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -133,27 +134,49 @@ TEST_P(EnvConformance, truncates_at_the_limit) {
   auto env = make();
   const auto& spec = env->spec();
   std::vector<float> obs(spec.observation.dim()), act(spec.action.dim());
-  Rng rng(11);
-  // run episodes with random actions: each must end by the limit, and one that has not
-  // terminated by then must be truncated exactly there
-  for (int episode = 0; episode < 3; ++episode) {
-    env->reset(100 + episode, obs);
-    int t = 0;
-    StepResult r;
-    do {
-      spec.action.sample(rng, act);
-      r = env->step(act, obs);
-      ++t;
-      ASSERT_LE(t, spec.max_episode_steps) << "episode ran past max_episode_steps";
-    } while (!r.terminated && !r.truncated);
-    if (r.truncated && !r.terminated) {
-      EXPECT_EQ(t, spec.max_episode_steps) << "truncated before the limit";
+  // Episodes under random actions, then under constant ones (each of the first discrete
+  // actions; a box's low corner, middle and high corner), until one runs to the limit: an
+  // episode must never run past max_episode_steps, may be truncated only there, and one
+  // that reaches it without terminating must be truncated there. Envs that end every
+  // episode early under all of these are reported as skipped, not passed.
+  std::vector<std::vector<float>> constants;
+  if (spec.action.is_discrete()) {
+    for (std::int64_t a = 0; a < std::min<std::int64_t>(spec.action.n(), 4); ++a)
+      constants.push_back({static_cast<float>(a)});
+  } else {
+    for (float where : {0.0f, 0.5f, 1.0f}) {
+      std::vector<float> c(act.size());
+      for (std::size_t i = 0; i < c.size(); ++i)
+        c[i] = spec.action.low()[i] + where * (spec.action.high()[i] - spec.action.low()[i]);
+      constants.push_back(c);
     }
-    if (t == spec.max_episode_steps) {
-      EXPECT_TRUE(r.truncated || r.terminated);
-    }
-    EXPECT_THROW(env->step(act, obs), EnvUsageError) << "step after the episode ended";
   }
+  Rng rng(11);
+  bool truncation_seen = false;
+  int episodes = 0;
+  const int policies = 1 + static_cast<int>(constants.size());
+  for (int policy = 0; policy < policies && !truncation_seen; ++policy) {
+    for (int episode = 0; episode < (policy == 0 ? 3 : 1); ++episode, ++episodes) {
+      env->reset(100 + episodes, obs);
+      int t = 0;
+      StepResult r;
+      do {
+        if (policy == 0) spec.action.sample(rng, act);
+        else act = constants[policy - 1];
+        r = env->step(act, obs);
+        ++t;
+        ASSERT_LE(t, spec.max_episode_steps) << "episode ran past max_episode_steps";
+      } while (!r.terminated && !r.truncated);
+      if (r.truncated && !r.terminated) {
+        ASSERT_EQ(t, spec.max_episode_steps) << "truncated before the limit";
+        truncation_seen = true;
+      }
+      EXPECT_THROW(env->step(act, obs), EnvUsageError) << "step after the episode ended";
+    }
+  }
+  if (!truncation_seen)
+    GTEST_SKIP() << "all " << episodes << " episodes (random and constant actions) terminated before max_episode_steps ("
+                 << spec.max_episode_steps << "): truncation not seen";
 }
 
 TEST_P(EnvConformance, saved_state_continues_identically) {
