@@ -1,4 +1,5 @@
 // End-to-end tests of the xplore command through a real process and real files.
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -213,19 +214,53 @@ TEST(Cli, plugins_are_found_through_XPLORE_PLUGIN_PATH) {
   EXPECT_NE(with.output.find("classic/Pendulum-v1"), std::string::npos) << "the install folder is still searched";
 }
 
+// The verdict `xplore check` printed for one check of one component: the first word of
+// its report line ("PASS", "FAIL", "SKIP"), or "" when the report has no such line.
+std::string verdict(const std::string& report, const std::string& id, const std::string& test) {
+  std::size_t start = 0;
+  while (start < report.size()) {
+    const std::size_t end = std::min(report.find('\n', start), report.size());
+    const std::string line = report.substr(start, end - start);
+    const std::size_t word = line.find("  ");
+    if (word != std::string::npos && line.compare(word + 2, id.size() + 1, id + " ") == 0 &&
+        line.find(" " + test + "/") != std::string::npos)
+      return line.substr(0, word);
+    start = end + 1;
+  }
+  return "";
+}
+
+TEST(Cli, check_verdicts_are_read_per_line) {
+  // the reading itself, on a report of both verdicts: a name found elsewhere in the
+  // report (a passing line, a message) is not a verdict
+  const std::string report =
+      "PASS  a/Env-v0     EnvConformance spaces_well_formed/a_Env_v0_0\n"
+      "FAIL  a/Env-v0     EnvConformance step_before_reset_is_an_error/a_Env_v0_0\n"
+      "      step_before_reset_is_an_error: expected a throw\n";
+  EXPECT_EQ(verdict(report, "a/Env-v0", "spaces_well_formed"), "PASS");
+  EXPECT_EQ(verdict(report, "a/Env-v0", "step_before_reset_is_an_error"), "FAIL");
+  EXPECT_EQ(verdict(report, "a/Env", "spaces_well_formed"), "");
+  EXPECT_EQ(verdict(report, "a/Env-v0", "reset_observation_inside_space"), "");
+}
+
 TEST(Cli, check_passes_a_conforming_plugin_file) {
   const auto r = run(std::string("check ") + XPLORE_FIXTURE_DIR + "/fixture_good.so");
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("PASS  fixture/Counter-v0"), std::string::npos) << r.output;
+  for (const char* test : {"spaces_well_formed", "step_before_reset_is_an_error", "same_seed_gives_same_rollout",
+                           "truncates_at_the_limit"})
+    EXPECT_EQ(verdict(r.output, "fixture/Counter-v0", test), "PASS") << test << "\n" << r.output;
   EXPECT_NE(r.output.find(" passed, 0 failed"), std::string::npos) << r.output;
 }
 
 TEST(Cli, check_fails_a_nonconforming_env_with_a_readable_report) {
   const auto r = run(std::string("check ") + XPLORE_FIXTURE_DIR + "/fixture_nonconforming_env.so");
   EXPECT_EQ(r.exit_code, 1) << r.output;
-  EXPECT_NE(r.output.find("FAIL  fixture/Leaky-v0"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("step_before_reset_is_an_error"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("PASS  fixture/Leaky-v0"), std::string::npos) << "some checks should still pass\n" << r.output;
+  // what the fixture breaks fails, each in its own check; what it keeps passes
+  EXPECT_EQ(verdict(r.output, "fixture/Leaky-v0", "step_before_reset_is_an_error"), "FAIL") << r.output;
+  EXPECT_EQ(verdict(r.output, "fixture/Leaky-v0", "step_observations_inside_space_and_rewards_finite"), "FAIL") << r.output;
+  EXPECT_EQ(verdict(r.output, "fixture/Leaky-v0", "truncates_at_the_limit"), "FAIL") << r.output;
+  EXPECT_EQ(verdict(r.output, "fixture/Leaky-v0", "spaces_well_formed"), "PASS") << r.output;
+  EXPECT_EQ(verdict(r.output, "fixture/Leaky-v0", "reset_observation_inside_space"), "PASS") << r.output;
 }
 
 TEST(Cli, check_of_an_unknown_id_suggests_one) {
