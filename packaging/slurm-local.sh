@@ -15,7 +15,9 @@
 # state, spool, pid and log files. slurmctld listens on $XPLORE_SLURM_PORT (default 6817),
 # slurmd on the port after it. /etc/slurm/slurm.conf is made a link to that
 # slurm.conf unless another configuration is already there; otherwise use the printed
-# SLURM_CONF. Exit status 3: the daemons could not be started (the reason is printed).
+# SLURM_CONF. Exit status 3: this machine cannot run Slurm (no cgroup filesystem, slurmd
+# cannot describe it); 4: the daemons as configured here did not start or the node did not
+# come up (a fault of this script's configuration; the reason and logs are printed).
 #
 # slurmd 22.05 loads a cgroup plugin even with proctrack/linuxproc and task/none, so it
 # needs a cgroup filesystem at /sys/fs/cgroup (cgroup v2, or v1's tmpfs holding the
@@ -112,13 +114,13 @@ mkdir -p "$dir/run" "$dir/log" "$dir/state" "$dir/spool"
 if ! munge -n 2>/dev/null | unmunge >/dev/null 2>&1; then
   say "starting munged"
   runuser -u munge -- /usr/sbin/munged >"$dir/log/munged.start" 2>&1 ||
-    die "munged did not start: $(cat "$dir/log/munged.start")" 3
+    die "munged did not start: $(cat "$dir/log/munged.start")" 4
   touch "$dir/run/munged.ours"
   for _ in $(seq 1 50); do
     munge -n 2>/dev/null | unmunge >/dev/null 2>&1 && break
     sleep 0.1
   done
-  munge -n | unmunge >/dev/null 2>&1 || die "munged runs but does not answer: $(tail -n 5 /var/log/munge/munged.log 2>/dev/null)" 3
+  munge -n | unmunge >/dev/null 2>&1 || die "munged runs but does not answer: $(tail -n 5 /var/log/munge/munged.log 2>/dev/null)" 4
 fi
 
 # --- a cgroup filesystem for slurmd's cgroup plugin --------------------------------------
@@ -208,12 +210,12 @@ fi
 if ! alive "$dir/run/slurmctld.pid"; then
   say "starting slurmctld"
   slurmctld -f "$conf" >"$dir/log/slurmctld.start" 2>&1 ||
-    die "slurmctld did not start: $(cat "$dir/log/slurmctld.start"; tail -n 5 "$dir/log/slurmctld.log" 2>/dev/null)" 3
+    die "slurmctld did not start: $(cat "$dir/log/slurmctld.start"; tail -n 5 "$dir/log/slurmctld.log" 2>/dev/null)" 4
 fi
 if ! alive "$dir/run/slurmd.pid"; then
   say "starting slurmd"
   slurmd -f "$conf" >"$dir/log/slurmd.start" 2>&1 ||
-    die "slurmd did not start: $(cat "$dir/log/slurmd.start"; tail -n 5 "$dir/log/slurmd.log" 2>/dev/null)" 3
+    die "slurmd did not start: $(cat "$dir/log/slurmd.start"; tail -n 5 "$dir/log/slurmd.log" 2>/dev/null)" 4
 fi
 
 # --- wait for the node -----------------------------------------------------------------
@@ -230,14 +232,14 @@ for i in $(seq 1 120); do
   for d in slurmctld slurmd; do
     if ! alive "$dir/run/$d.pid"; then
       tail -n 8 "$dir/log/$d.log" >&2 2>/dev/null || true
-      die "$d exited ($dir/log/$d.log): $(tail -n 1 "$dir/log/$d.log" 2>/dev/null)" 3
+      die "$d exited ($dir/log/$d.log): $(tail -n 1 "$dir/log/$d.log" 2>/dev/null)" 4
     fi
   done
   sleep 0.5
 done
 case $state in
   idle* | mix* | alloc*) ;;
-  *) die "node $host is '${state:-unknown}' after 60 s: $(sinfo -N -l 2>&1 | tail -n 2; scontrol show node "$host" 2>&1 | grep -i reason; tail -n 5 "$dir/log/slurmctld.log")" 3 ;;
+  *) die "node $host is '${state:-unknown}' after 60 s: $(sinfo -N -l 2>&1 | tail -n 2; scontrol show node "$host" 2>&1 | grep -i reason; tail -n 5 "$dir/log/slurmctld.log")" 4 ;;
 esac
 say "node $host is $state ($(sinfo -h -o '%c CPUs, %m MB' | head -n 1)); partition debug"
 echo "SLURM_CONF=$conf"

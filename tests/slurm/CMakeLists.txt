@@ -1,5 +1,6 @@
 # `xplore sweep --backend slurm` through a single-node Slurm on this machine, started by
-# packaging/slurm-local.sh (needs root; skipped, with the reason, where Slurm cannot run).
+# packaging/slurm-local.sh (needs root; skipped, with the reason, where Slurm cannot run:
+# no root, no cgroup filesystem; daemons that fail with its configuration fail the test).
 # About 40 s on a 2-core machine with the Slurm packages installed (Slurm starts in 2 to
 # 11 s, the sweeps take the rest); the first time, installing them adds about 40 s.
 add_test(NAME slurm.sweep_array_end_to_end

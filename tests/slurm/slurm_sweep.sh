@@ -7,7 +7,8 @@
 # sends nothing, and after a run is lost and another is left marked running by a dead
 # node, only those two; a task cancelled with scancel after its first checkpoint shows
 # as interrupted and resumes from that checkpoint when submitted again.
-# Skips (77) only where Slurm cannot run here: not root, or the daemons do not start.
+# Skips (77) only where Slurm cannot run here: not root, or no cgroup filesystem; daemons
+# that do not start with Xplore's configuration fail the test.
 #   slurm_sweep.sh XPLORE SOURCE_DIR WORK_DIR
 set -euo pipefail
 xplore=$1 src=$2 work=$3
@@ -39,7 +40,10 @@ set +e
 code=$?
 set -e
 cat "$work/slurm-local.txt"
+# 2 (not root) and 3 (no cgroup filesystem, an undescribable machine) are this machine's
+# limits; 4 is the daemons Xplore configured failing to start, which is Xplore's fault
 ((code != 2 && code != 3)) || skip "Slurm cannot run on this machine: $(grep '^slurm-local:' "$work/slurm-local.txt" | tail -n 1)"
+((code != 4)) || fail "the Slurm daemons configured by packaging/slurm-local.sh did not start: $(grep '^slurm-local:' "$work/slurm-local.txt" | tail -n 1)"
 ((code == 0)) || fail "packaging/slurm-local.sh exited $code"
 SLURM_CONF=$(sed -n 's/^SLURM_CONF=//p' "$work/slurm-local.txt")
 export SLURM_CONF
