@@ -57,6 +57,7 @@ Trainer::Trainer(Experiment& x, RunStore& store) : x_(x), store_(store) {
   const auto& spec = x_.spec;
   const std::size_t obs_dim = spec.observation.dim(), act_dim = spec.action.dim();
   tty_ = ::isatty(STDOUT_FILENO);
+  recent_returns_.reserve(kRecentReturns);
   actors_.resize(x_.actor_envs.size());
   for (std::size_t i = 0; i < actors_.size(); ++i) {
     auto& a = actors_[i];
@@ -141,8 +142,10 @@ void Trainer::act_and_store(std::size_t i) {
     ++env_episodes_;
     if (i == 0) {
       ++episodes_;
+      // the last kRecentReturns, in a vector reserved for them: a deque allocated a
+      // block every 64 episodes (found by training_loop_test once it drove this loop)
+      if (recent_returns_.size() == kRecentReturns) recent_returns_.erase(recent_returns_.begin());
       recent_returns_.push_back(a.episode_return);
-      if (recent_returns_.size() > 10) recent_returns_.pop_front();
     }
     reset_actor(i);
   } else {
@@ -412,6 +415,7 @@ TrainSummary Trainer::run_loop() {
         x_.explorer->update(streams_);
       }
     }
+    if (on_iteration_) on_iteration_(step_);
 
     if (tr.eval_every > 0 && (step_ % tr.eval_every == 0 || step_ == tr.total_steps)) evaluate_and_record();
     else if (tr.eval_every == 0 && step_ == tr.total_steps) evaluate_and_record(/*with_eval=*/false);

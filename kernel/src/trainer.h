@@ -4,7 +4,6 @@
 #pragma once
 
 #include <chrono>
-#include <deque>
 #include <functional>
 #include <filesystem>
 #include <optional>
@@ -41,6 +40,10 @@ class Trainer {
 
   std::int64_t step() const { return step_; }
 
+  // Called at the end of every iteration's acting and training, before its evaluation
+  // and checkpoint, with the iteration's step (tests count allocations across it).
+  void on_iteration(std::function<void(std::int64_t step)> hook) { on_iteration_ = std::move(hook); }
+
  private:
   struct Actor {
     Env* env = nullptr;
@@ -72,7 +75,8 @@ class Trainer {
   std::int64_t episodes_ = 0;      // finished training episodes of actor 0
   std::int64_t env_episodes_ = 0;  // ... of every actor
   std::int64_t skipped_episodes_ = 0;  // trainer.on_nan = "skip-episode": not checkpointed, logged
-  std::deque<double> recent_returns_;
+  static constexpr std::size_t kRecentReturns = 10;  // train_return is their mean
+  std::vector<double> recent_returns_;  // reserved for kRecentReturns
   std::int64_t next_checkpoint_ = 0;
   double wall_before_ = 0;  // wall seconds of earlier sessions of this run
   std::chrono::steady_clock::time_point start_, last_progress_;
@@ -80,6 +84,7 @@ class Trainer {
   std::string last_eval_ = "-";
   TrainSummary summary_;
   bool tty_ = false;
+  std::function<void(std::int64_t)> on_iteration_;
 };
 
 // The newest checkpoint of a run folder that reads back, trying older ones when the

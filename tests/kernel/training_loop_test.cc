@@ -1,12 +1,14 @@
-// The steady-state training loop, over experiments built by the kernel from real manifests
-// with the plugins of this build: once warm it allocates nothing, counted over more
-// iterations of what the trainer does every step (the explorer acts, the env steps, the
-// transition goes to its stream and to the explorer, episodes end and reset, and the
-// explorer's batch trains the learner), at one and at two threads; and its results are
-// the same bits at one, two and three threads.
+// The kernel's Trainer, over experiments built by the kernel from real manifests with the
+// plugins of this build: once warm its loop allocates nothing, counted over 300
+// iterations of what it does every step (the explorer acts, the env steps, the transition
+// goes to its stream and to the explorer, episodes end and reset, and the explorer's
+// batch trains the learner), at one and at two threads; and its results are the same
+// bits at one, two and three threads.
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <functional>
+#include <memory>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -14,6 +16,8 @@
 #include "experiment.h"
 #include "loader.h"
 #include "manifest.h"
+#include "run_store.h"
+#include "trainer.h"
 #include "support/count_allocations.h"
 #include "xplore/archive.h"
 
@@ -41,74 +45,33 @@ const Case kCases[] = {
 // gtest names a parameter by its bytes otherwise
 void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
-// The trainer's steady state, one iteration: every actor acts and stores, then one update.
-class Loop {
- public:
-  explicit Loop(Experiment& x) : x_(x) {
-    const auto& spec = x.spec;
-    for (std::size_t i = 0; i < x.streams.size(); ++i) {
-      obs_.emplace_back(spec.observation.dim());
-      next_.emplace_back(spec.observation.dim());
-      action_.emplace_back(spec.action.dim());
-      steps_.push_back(0);
-      x.actor_envs[i]->reset(100 + i, obs_.back());
-      streams_.push_back(x.streams[i].get());
-    }
-    batch_.resize(static_cast<std::size_t>(x.trainer.batch_size), spec.observation.dim(), spec.action.dim());
-  }
-
-  // uniformly random actions until every stream can fill a batch, as the trainer's warm-up
-  void fill(int steps) {
-    xplore::Rng rng(3);
-    for (int t = 0; t < steps; ++t)
-      for (std::size_t i = 0; i < streams_.size(); ++i) {
-        x_.spec.action.sample(rng, action_[i]);
-        store(i);
-      }
-  }
-
-  void iterate(int iterations) {
-    for (int t = 0; t < iterations; ++t) {
-      for (std::size_t i = 0; i < streams_.size(); ++i) {
-        x_.explorer->act(static_cast<int>(i), obs_[i], action_[i]);
-        store(i);
-      }
-      x_.explorer->make_batch(streams_, batch_);
-      x_.learner->update(batch_);
-      x_.explorer->update(streams_);
-    }
-  }
-
- private:
-  void store(std::size_t i) {
-    auto& env = *x_.actor_envs[i];
-    auto r = env.step(action_[i], next_[i]);
-    if (++steps_[i] >= x_.spec.max_episode_steps) r.truncated = true;
-    streams_[i]->add(obs_[i], action_[i], r.reward, next_[i], r.terminated);
-    x_.explorer->observe(static_cast<int>(i),
-                         xplore::TransitionView{obs_[i], action_[i], r.reward, next_[i], r.terminated, r.truncated});
-    if (r.terminated || r.truncated) {
-      env.reset(std::nullopt, obs_[i]);
-      steps_[i] = 0;
-    } else {
-      obs_[i].swap(next_[i]);
-    }
-  }
-
-  Experiment& x_;
-  std::vector<std::vector<float>> obs_, next_, action_;
-  std::vector<std::int64_t> steps_;
-  std::vector<xplore::ReplayBuffer*> streams_;
-  xplore::Batch batch_;
+// The kernel's own Trainer on a case: warm-up (uniformly random actions) until every
+// stream can fill a batch, then `iterations` iterations of acting and training, with no
+// evaluation, checkpoint or progress line before the end; `hook` sees every iteration.
+struct TrainedRun {
+  std::unique_ptr<Experiment> x;
+  std::unique_ptr<xplore::kernel::RunStore> store;
 };
 
-std::unique_ptr<Experiment> build(const Case& c, int threads) {
+constexpr int kWarmup = 150;  // past every case's batch size
+
+TrainedRun train(const Case& c, int threads, int iterations, std::function<void(std::int64_t)> hook = {}) {
   xplore::kernel::PluginLoader loader;
   loader.load_folders({XPLORE_PLUGIN_DIR});
   auto overrides = c.overrides;
-  overrides.push_back("run.threads=" + std::to_string(threads));
-  return xplore::kernel::build_experiment(
+  for (const std::string& o : {"run.threads=" + std::to_string(threads), "trainer.warmup_steps=" + std::to_string(kWarmup),
+                               "trainer.total_steps=" + std::to_string(kWarmup + iterations), std::string("trainer.eval_every=0"),
+                               std::string("trainer.checkpoint_every=0"), std::string("trainer.progress=false")})
+    overrides.push_back(o);
+  TrainedRun r;
+  r.x = xplore::kernel::build_experiment(
       xplore::kernel::load_manifest(fs::path(XPLORE_SOURCE_DIR) / c.manifest, overrides), loader);
+  const fs::path dir = fs::path(::testing::TempDir()) / "training_loop" / (std::string(c.name) + "_t" + std::to_string(threads));
+  r.store = std::make_unique<xplore::kernel::RunStore>(dir, xplore::kernel::RunStore::Mode::replace);
+  xplore::kernel::Trainer trainer(*r.x, *r.store);
+  trainer.on_iteration(std::move(hook));
+  trainer.run();
+  return r;
 }
 
 class TrainingLoop : public ::testing::TestWithParam<std::tuple<Case, int>> {};
@@ -118,22 +81,35 @@ TEST_P(TrainingLoop, AllocatesNothingOnceWarm) {
   GTEST_SKIP() << "allocations are not counted in this build (sanitizer or non-glibc)";
 #else
   const auto& [c, threads] = GetParam();
-  auto x = build(c, threads);
-  Loop loop(*x);
-  loop.fill(static_cast<int>(x->trainer.batch_size) + 50);
-  // long enough for episodes to end and reset, and for delayed target updates to run
-  loop.iterate(300);
-  g_allocs = 0;
-  g_counting = true;
-  loop.iterate(300);
-  g_counting = false;
+  // 300 iterations to warm (long enough for episodes to end and reset, and for delayed
+  // target updates to run), then 300 counted
+  constexpr int kWarm = 300, kCounted = 300;
+  long counted_iterations = 0;
+  train(c, threads, kWarm + kCounted, [&](std::int64_t step) {
+    if (step == kWarmup + kWarm) {
+      g_allocs = 0;
+      g_counting = true;
+    } else if (step == kWarmup + kWarm + kCounted) {
+      g_counting = false;
+    } else if (g_counting) {
+      ++counted_iterations;
+    }
+  });
+  EXPECT_EQ(counted_iterations, kCounted - 1) << "the counted window did not cover the iterations it should";
   EXPECT_EQ(g_allocs.load(), 0) << c.name << " at " << threads << " thread(s)";
+#endif
+}
 
+TEST(TrainingLoopCounter, SeesWhatAPluginAllocates) {
+#if !defined(XPLORE_COUNT_ALLOCS)
+  GTEST_SKIP() << "allocations are not counted in this build (sanitizer or non-glibc)";
+#else
   // the counter does see what a plugin allocates: a report builds metric names
+  auto run = train(kCases[0], 1, 10);
   g_allocs = 0;
   g_counting = true;
   xplore::Metrics metrics;
-  x->explorer->report(metrics);
+  run.x->explorer->report(metrics);
   g_counting = false;
   EXPECT_GT(g_allocs.load(), 0) << "the explorer's report allocated nothing the counter saw";
 #endif
@@ -141,14 +117,11 @@ TEST_P(TrainingLoop, AllocatesNothingOnceWarm) {
 
 // everything a learner and an explorer keep, after the same iterations
 std::vector<std::uint8_t> state_after(const Case& c, int threads, int iterations) {
-  auto x = build(c, threads);
-  Loop loop(*x);
-  loop.fill(static_cast<int>(x->trainer.batch_size) + 50);
-  loop.iterate(iterations);
+  auto run = train(c, threads, iterations);
   xplore::ArchiveWriter out;
   xplore::ArchiveWriter learner = out.scope("learner"), explorer = out.scope("explorer");
-  x->learner->save(learner);
-  x->explorer->save(explorer);
+  run.x->learner->save(learner);
+  run.x->explorer->save(explorer);
   return out.serialize();
 }
 
