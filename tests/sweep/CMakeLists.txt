@@ -5,9 +5,10 @@ add_test(NAME sweep.local_pool_end_to_end
           ${CMAKE_CURRENT_BINARY_DIR}/work)
 set_tests_properties(sweep.local_pool_end_to_end PROPERTIES LABELS sweep TIMEOUT 300)
 
-# the quickstart (the README's main job) shows the paper in miniature: QXplore reaches
-# MountainCarContinuous's goal in at least 2 of its 3 seeds, epsilon-greedy in at most 1
+# the quickstart (the README's main job) shows the paper in miniature, as the README's
+# table says: QXplore reaches MountainCarContinuous's goal in all 3 of its seeds,
+# epsilon-greedy in none (over seeds 1-10: 10 and 0, experiments/reference/quickstart_seeds)
 add_test(NAME learning.quickstart_qxplore_beats_epsilon_greedy
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_reaching.sh $<TARGET_FILE:xplore> ${PROJECT_SOURCE_DIR}/experiments/quickstart.toml
-          ${CMAKE_CURRENT_BINARY_DIR}/quickstart qxplore:2:3 epsilon_greedy:0:1)
+          ${CMAKE_CURRENT_BINARY_DIR}/quickstart qxplore:3:3 epsilon_greedy:0:0)
 set_tests_properties(learning.quickstart_qxplore_beats_epsilon_greedy PROPERTIES LABELS learning TIMEOUT 900)
