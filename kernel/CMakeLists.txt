@@ -33,6 +33,8 @@ add_custom_target(xplore_build_info
   COMMENT "Looking up the commit")
 add_dependencies(xplore_kernel xplore_build_info)
 target_compile_definitions(xplore_kernel PUBLIC BOOST_DLL_USE_STD_FS)
+# where the kernel looks for its plugins, relative to <prefix>: where they are installed
+target_compile_definitions(xplore_kernel PRIVATE XPLORE_PLUGIN_INSTALL_DIR="${XPLORE_PLUGIN_INSTALL_DIR}")
 target_link_libraries(xplore_kernel PUBLIC xplore_sdk xplore_conformance tomlplusplus::tomlplusplus Boost::headers ${CMAKE_DL_LIBS} Threads::Threads)
 
 add_executable(xplore src/main.cc)

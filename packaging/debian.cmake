@@ -33,12 +33,6 @@ install(CODE "
   include(\"${CMAKE_CURRENT_LIST_DIR}/stage_component.cmake\")"
   COMPONENT sdk)
 
-if(NOT XPLORE_PLUGIN_INSTALL_DIR STREQUAL "lib/xplore/plugins")
-  message(WARNING "xplore: plugins install into ${XPLORE_PLUGIN_INSTALL_DIR}, but an installed xplore looks for "
-                  "them in <prefix>/lib/xplore/plugins: the packages would need XPLORE_PLUGIN_PATH "
-                  "(configure with -DCMAKE_INSTALL_LIBDIR=lib)")
-endif()
-
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME xplore)
 set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})

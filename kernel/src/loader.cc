@@ -26,10 +26,12 @@ std::vector<fs::path> PluginLoader::default_search_path() {
     while (std::getline(ss, item, ':'))
       if (!item.empty()) out.emplace_back(item);
   }
-  // <prefix>/bin/xplore -> <prefix>/lib/xplore/plugins (the same layout in the build tree)
+  // <prefix>/bin/xplore -> <prefix>/<the plugin install folder>, which is where the build
+  // puts them too (lib/xplore/plugins, or lib/x86_64-linux-gnu/xplore/plugins when
+  // GNUInstallDirs picks Debian's multiarch folder, as it does for a /usr prefix)
   std::error_code ec;
   const fs::path exe = boost::dll::program_location(ec);
-  if (!ec) out.push_back(exe.parent_path().parent_path() / "lib" / "xplore" / "plugins");
+  if (!ec) out.push_back(exe.parent_path().parent_path() / XPLORE_PLUGIN_INSTALL_DIR);
   return out;
 }
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The Debian packages of this build (`cpack -G DEB`, packaging/debian.cmake): their names,
-# fields and dependencies; what each holds (and that no file is in both); then, unpacked
-# into an empty root (dpkg-deb -x: this machine's packages are left alone), the packaged
+# fields and dependencies, and that apt-get resolves them (simulated); what each holds
+# (and that no file is in both); then, unpacked into an empty root (dpkg-deb -x: this
+# machine's packages are left alone), the packaged
 # xplore passes `xplore check` on every first-party plugin with nothing of the build
 # tree, and the example third-party explorer builds against the packaged SDK and passes
 # its conformance tests through the packaged kernel.
@@ -40,6 +41,17 @@ done
 [[ $sdk_depends == *"xplore (= $version-1)"* && $sdk_depends == *libgtest-dev* ]] || fail "xplore-sdk's dependencies"
 [[ $(field "$runtime" Description | head -n 1) == *"kernel and first-party plugins" &&
    $(field "$sdk" Description | head -n 1) == *"SDK for plugin authors" ]] || fail "summaries: $(field "$runtime" Description | head -n 1)"
+# apt resolves both packages' dependencies from this machine's package lists, as
+# `apt-get install ./xplore_*.deb ./xplore-sdk_*.deb` would (simulated: nothing is
+# installed; where the lists are missing, apt says what it cannot find)
+if command -v apt-get >/dev/null; then
+  apt-get install --simulate --no-install-recommends "$runtime" "$sdk" >"$work/apt-simulate.log" 2>&1 ||
+    fail "apt-get cannot install the packages here: $(grep -E '^E:|Depends|Unable' "$work/apt-simulate.log" | head -n 10)"
+  grep -q '^Inst xplore ' "$work/apt-simulate.log" && grep -q '^Inst xplore-sdk ' "$work/apt-simulate.log" ||
+    fail "apt-get would not install both packages: $(tail -n 10 "$work/apt-simulate.log")"
+  echo "apt-get install (simulated) resolves both packages: $(grep -c '^Inst ' "$work/apt-simulate.log") packages to install"
+fi
+
 # libxplore_sdk's shlibs entry, for the packages of plugins that link it
 shlibs=$(dpkg-deb --ctrl-tarfile "$runtime" | tar -xO ./shlibs)
 [[ $shlibs == "libxplore_sdk ${version%.*} xplore (>= $version)" ]] || fail "shlibs: $shlibs"

@@ -65,6 +65,8 @@ add_executable(fuzz_manifest fuzz_manifest.cc
   ${sdk}/params.cc ${sdk}/plugin.cc ${sdk}/replay.cc ${sdk}/rng.cc ${sdk}/space.cc ${sdk}/batch.cc ${sdk}/explorer.cc
   ${sdk}/archive.cc)
 target_include_directories(fuzz_manifest PRIVATE ${Boost_INCLUDE_DIRS})
+# the loader's install folder (nothing is loaded from it here)
+target_compile_definitions(fuzz_manifest PRIVATE XPLORE_PLUGIN_INSTALL_DIR="lib/xplore/plugins")
 target_link_libraries(fuzz_manifest PRIVATE ${CMAKE_DL_LIBS} Threads::Threads)
 
 # checkpoints: ArchiveReader::parse and every typed getter on the input
