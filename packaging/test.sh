@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The README's test command: set up, build, and run the whole test suite with CTest (the
 # libFuzzer targets among it, for XPLORE_FUZZ_SECONDS each); then build the unit tests again
-# under AddressSanitizer and UndefinedBehaviorSanitizer, in build-asan/, and run them there.
+# under AddressSanitizer and UndefinedBehaviorSanitizer, in build-asan/, and run them there;
+# then the thread pool, GEMM, layer and training-loop tests under ThreadSanitizer, in
+# build-tsan/.
 # Arguments go to the first ctest; a run given any (a chosen subset) skips the sanitizer
 # step unless XPLORE_SANITIZE=1, and XPLORE_SANITIZE=0 skips it always.
 set -euo pipefail
@@ -60,4 +62,36 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=1 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir "$asan" -L '^(unit|kernel|loader|cli|resume|isa|bench)$' -E "$skip" --output-on-failure -j "$jobs" || status=$?
 echo "sanitizers: ${#targets[@]} test programs built in ${built} s, run in $((SECONDS - start - built)) s (ASan + UBSan, $asan)"
+
+# The thread sanitizer build (issue 17), in build-tsan/: the thread pool and the GEMM
+# (nn_gemm_test's threaded cases: parallel_for, every kernel path at 1-3 threads), the
+# layers (nn_mlp_test, on the best and the baseline path, whose threads differ) and the
+# kernel's Trainer at 1, 2 and 3 threads (training_loop_test's same-bits cases of
+# TD3-CEM + QXplore on HalfCheetah and of DDQN with QXplore and with RND on DeepSea;
+# Breakout's conv case, 48 s under TSan, is left to the other steps). Any data race or
+# lock-order problem fails the step. About 4 minutes on 2 cores, most of it the build.
+start=$SECONDS
+tsan=${XPLORE_TSAN_BUILD_DIR:-$root/build-tsan}
+flags="-fsanitize=thread -fno-omit-frame-pointer"
+cmake -S "$root" -B "$tsan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+  -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" -DCMAKE_SHARED_LINKER_FLAGS="$flags" \
+  -DCMAKE_MODULE_LINKER_FLAGS="$flags" -DXPLORE_EXCLUDE_PLUGINS= >/dev/null
+runs=("nn_gemm_test --gtest_filter=Gemm.ResultsAreBitIdenticalAtAnyThreadCount:GemmPaths.*:ParallelFor.*"
+      "nn_mlp_test" "nn_mlp_test baseline")
+tsan_targets=(nn_gemm_test nn_mlp_test)
+if ninja -C "$tsan" -t query training_loop_test >/dev/null 2>&1; then
+  tsan_targets+=(training_loop_test)
+  runs+=("training_loop_test --gtest_filter=*Bits*qxplore_td3_cem_half_cheetah:*Bits*qxplore_ddqn_deep_sea:*Bits*rnd_ddqn_deep_sea")
+fi
+cmake --build "$tsan" -j "$jobs" --target "${tsan_targets[@]}"
+built=$((SECONDS - start))
+for r in "${runs[@]}"; do
+  read -r program arg <<<"$r"
+  isa="" filter=()
+  if [[ $arg == baseline ]]; then isa=baseline; elif [[ -n $arg ]]; then filter=("$arg"); fi
+  log=$tsan/$program${isa:+.$isa}.log
+  XPLORE_ISA=$isa TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1" "$tsan/bin/$program" --gtest_brief=1 "${filter[@]}" \
+    >"$log" 2>&1 || { status=1; echo "ThreadSanitizer: $program${isa:+ (XPLORE_ISA=$isa)} failed ($log):"; tail -n 40 "$log"; }
+done
+echo "thread sanitizer: ${#runs[@]} runs of ${#tsan_targets[@]} test programs, built in ${built} s, run in $((SECONDS - start - built)) s ($tsan)"
 exit "$status"
