@@ -8,14 +8,7 @@
 // differ between CPU makers.
 #pragma once
 
-// GCC 12 warns about _mm512_undefined_ps inside its own AVX-512 headers (a false positive),
-// and Eigen 3.4 has unused variables when it is not included as a system header
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wunused-variable"
-#include <Eigen/Core>
-#pragma GCC diagnostic pop
+#include "eigen_core.h"
 
 #include <cmath>
 #include <cstddef>
