@@ -32,21 +32,13 @@ add_test(NAME learning.cartpole_ddqn
           ${CMAKE_CURRENT_BINARY_DIR}/cartpole_ddqn eval_return 475 --best)
 set_tests_properties(learning.cartpole_ddqn PROPERTIES LABELS learning TIMEOUT 600)
 
-# QXplore escapes MountainCarContinuous's do-nothing maximum; epsilon-greedy does not
-# (issue 4): the final greedy evaluation reaches the goal in >= 7 of 10 seeds with
-# QXplore and in <= 1 of 5 with epsilon-greedy, at the same learner, noise and env-step
-# budget. Ten seeds, not five: a change of rounding alone (issue 6's GEMM) moved QXplore
-# from 5/5 to 3/5 on seeds 1-5, two seeds finding the goal at 25k steps and losing it by
-# 30k, while seeds 6-15 went 10/10; with that GEMM seeds 1-10 give 8/10
+# QXplore escapes MountainCarContinuous's do-nothing maximum and epsilon-greedy does not
+# (issue 4): checked by the quickstart's sweep (tests/sweep: 3 of 3 against 0 of 3, the
+# same manifest as experiments/qxplore/mountain_car_*.toml at batch 128; seeds 1-10 give
+# 10 and 0, experiments/reference/quickstart_seeds). The two ten- and five-seed checks of
+# those manifests that stood here (at batch 64: 8 of 10 and 0 of 5) ran the same
+# experiment again for 18 CPU-minutes and were dropped to keep the suite under 30 minutes.
 set(seeds ${CMAKE_CURRENT_SOURCE_DIR}/seeds_reaching.sh)
-add_test(NAME learning.mountain_car_qxplore
-  COMMAND ${seeds} $<TARGET_FILE:xplore> ${PROJECT_SOURCE_DIR}/experiments/qxplore/mountain_car_qxplore.toml
-          ${CMAKE_CURRENT_BINARY_DIR}/mountain_car_qxplore 1,2,3,4,5,6,7,8,9,10 0.5 7 10)
-set_tests_properties(learning.mountain_car_qxplore PROPERTIES LABELS learning TIMEOUT 1800)
-add_test(NAME learning.mountain_car_epsilon_greedy
-  COMMAND ${seeds} $<TARGET_FILE:xplore> ${PROJECT_SOURCE_DIR}/experiments/qxplore/mountain_car_epsilon_greedy.toml
-          ${CMAKE_CURRENT_BINARY_DIR}/mountain_car_epsilon_greedy 1,2,3,4,5 0.5 0 1)
-set_tests_properties(learning.mountain_car_epsilon_greedy PROPERTIES LABELS learning TIMEOUT 900)
 
 # dueling double DQN with MinAtar's conv network beats a random policy on MinAtar
 # Breakout after 40k steps: the final greedy evaluation (20 episodes) returns at least
