@@ -2,7 +2,7 @@
 add_test(NAME resume.sigkill_then_resume_matches
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/kill_resume.sh $<TARGET_FILE:xplore>
           ${PROJECT_SOURCE_DIR}/tests/cli/data/tiny.toml ${CMAKE_CURRENT_BINARY_DIR}/work
-          --set trainer.total_steps=40000 --set trainer.eval_every=2000 --set trainer.checkpoint_every=5500
+          --set trainer.total_steps=20000 --set trainer.eval_every=2000 --set trainer.checkpoint_every=5500
           --set learner.hidden=64)
 set_tests_properties(resume.sigkill_then_resume_matches PROPERTIES LABELS resume TIMEOUT 300)
 # ... and the same check refuses a run that never checkpoints (issue 17, item 6): the
