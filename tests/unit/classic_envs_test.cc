@@ -180,10 +180,13 @@ TEST(MountainCar, OneStepMatchesGymFormula) {
   env.reset(0, obs);
   env.set_state(-0.5, 0.01);
   const StepResult r = step_with(env, 0.5f, obs);
-  const double v = 0.01 + 0.5 * 0.0015 - 0.0025 * std::cos(3.0 * -0.5);
+  // Gymnasium's arithmetic under NumPy 2 (mountain_car_continuous.cc): the force term in
+  // float32, the first step's sums in double, the state stored as float32
+  const float term = 0.5f * 0.0015f - static_cast<float>(0.0025 * std::cos(3.0 * -0.5));
+  const double v = 0.01 + static_cast<double>(term);
   const double p = -0.5 + v;
-  EXPECT_NEAR(env.velocity(), v, 1e-15);
-  EXPECT_NEAR(env.position(), p, 1e-15);
+  EXPECT_EQ(env.velocity(), static_cast<double>(static_cast<float>(v)));
+  EXPECT_EQ(env.position(), static_cast<double>(static_cast<float>(p)));
   EXPECT_NEAR(r.reward, -0.1 * 0.25, 1e-7);
   EXPECT_FALSE(r.terminated);
   EXPECT_EQ(r.is_success, 0.0f);
@@ -234,7 +237,7 @@ TEST(MountainCar, LeftWallStopsTheCar) {
   env.reset(0, obs);
   env.set_state(-1.19, -0.05);
   step_with(env, -1.0f, obs);
-  EXPECT_DOUBLE_EQ(env.position(), -1.2);
+  EXPECT_EQ(env.position(), static_cast<double>(-1.2f));  // the state is float32, as Gymnasium's
   EXPECT_DOUBLE_EQ(env.velocity(), 0.0);
   EXPECT_TRUE(env.spec().observation.contains(obs));
 }
@@ -246,7 +249,10 @@ TEST(MountainCar, ForceIsClippedButTheCostIsNot) {
   b.reset(2, ob);
   const StepResult ra = step_with(a, 2.0f, oa);
   const StepResult rb = step_with(b, 1.0f, ob);
-  EXPECT_EQ(oa, ob);
+  // the same force; Gymnasium computes a clipped one in double and an unclipped float32
+  // action in float32, so the two states may differ in the last bit of float32
+  EXPECT_NEAR(oa[0], ob[0], 1e-6);
+  EXPECT_NEAR(oa[1], ob[1], 1e-7);
   EXPECT_NEAR(ra.reward, -0.4, 1e-6);  // Gym squares the action as given
   EXPECT_NEAR(rb.reward, -0.1, 1e-6);
 }

@@ -43,22 +43,49 @@ StepResult MountainCarContinuous::step(std::span<const float> action, std::span<
   check_finite(action, episode_.env_name());
   check_observation_size(observation, 2, episode_.env_name());
 
-  const double raw_action = static_cast<double>(action[0]);
-  const double force = std::clamp(raw_action, -1.0, 1.0);
-
-  // velocity from the engine and the slope, clipped; then position, clipped to the track
-  velocity_ += force * kPower - 0.0025 * std::cos(3.0 * position_);
-  velocity_ = std::clamp(velocity_, -kMaxSpeed, kMaxSpeed);
-  position_ += velocity_;
-  position_ = std::clamp(position_, kMinPosition, kMaxPosition);
-  // the left wall is inelastic
-  if (position_ == kMinPosition && velocity_ < 0.0) velocity_ = 0.0;
+  // Gymnasium's arithmetic, step for step, under NumPy 2's rules for scalars (NEP 50: a
+  // Python float meeting a float32 takes float32). Its state is float64 right after reset
+  // (np.array of a Python float) and float32 from the first step on, so the first step
+  // computes in double and every later one in float; every step ends rounding the state to
+  // float32. The force term is float32 when the action is inside [-1, 1] (max/min return
+  // the float32 action itself) and double when it was clipped (they return the Python bound).
+  const float a = action[0];
+  const bool clipped = a < -1.0f || a > 1.0f;
+  const bool float_state = episode_.steps() > 0;
+  const double slope = 0.0025 * std::cos(float_state ? static_cast<double>(3.0f * static_cast<float>(position_))
+                                                     : 3.0 * position_);
+  const double dv = clipped ? (a < 0 ? -1.0 : 1.0) * kPower - slope
+                            : static_cast<double>(a * static_cast<float>(kPower) - static_cast<float>(slope));
+  double velocity, position;
+  bool at_wall;
+  if (float_state) {
+    constexpr float max_speed = static_cast<float>(kMaxSpeed);
+    float v = static_cast<float>(velocity_) + static_cast<float>(dv);
+    v = std::clamp(v, -max_speed, max_speed);
+    float x = static_cast<float>(position_) + v;
+    x = std::clamp(x, static_cast<float>(kMinPosition), static_cast<float>(kMaxPosition));
+    at_wall = x == static_cast<float>(kMinPosition);
+    if (at_wall && v < 0.0f) v = 0.0f;
+    velocity = v;
+    position = x;
+  } else {
+    velocity = std::clamp(velocity_ + dv, -kMaxSpeed, kMaxSpeed);
+    position = std::clamp(position_ + velocity, kMinPosition, kMaxPosition);
+    at_wall = position == kMinPosition;
+    if (at_wall && velocity < 0.0) velocity = 0.0;
+  }
+  // the goal test, in the state's precision (float32 against the bounds rounded to float32)
+  const bool at_goal = float_state ? static_cast<float>(position) >= static_cast<float>(kGoalPosition) &&
+                                         static_cast<float>(velocity) >= static_cast<float>(config_.goal_velocity)
+                                   : position >= kGoalPosition && velocity >= config_.goal_velocity;
+  position_ = static_cast<float>(position);
+  velocity_ = static_cast<float>(velocity);
 
   StepResult r;
-  r.terminated = position_ >= kGoalPosition && velocity_ >= config_.goal_velocity;
+  r.terminated = at_goal;
   // Gym charges the action as given, before clipping
   double reward = r.terminated ? kGoalReward : 0.0;
-  reward -= 0.1 * raw_action * raw_action;
+  reward -= 0.1 * (static_cast<double>(a) * static_cast<double>(a));
   r.reward = static_cast<float>(reward);
   r.truncated = episode_.count_step(config_.max_episode_steps);
   r.is_success = r.terminated ? 1.0f : 0.0f;
