@@ -1,6 +1,7 @@
 // The local process pool (fork, exec, waitpid), the Slurm array script, and the sweep table.
 #include "sweep_runner.h"
 
+#include <algorithm>
 #include <pwd.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -198,7 +199,7 @@ int submit_slurm(const Sweep& sweep, const SweepOptions& o) {
 void print_sweep_table(const Sweep& sweep) {
   std::map<RunState, int> counts;
   struct Row {
-    int runs = 0, done = 0, reached = 0, with_success = 0;
+    int runs = 0, done = 0, reached = 0, reached_at_end = 0, with_success = 0;
     std::vector<double> returns;
   };
   std::vector<std::string> order;
@@ -217,8 +218,10 @@ void print_sweep_table(const Sweep& sweep) {
       if (!ret.empty() && !std::isnan(ret.back())) row.returns.push_back(ret.back());
       const auto success = rec.column("eval_success");
       if (!success.empty() && !std::isnan(success.back())) {
+        // reached: in any evaluation (the goal was found); at the end: in the last one
         ++row.with_success;
-        if (success.back() >= 0.5) ++row.reached;
+        if (std::any_of(success.begin(), success.end(), [](double v) { return v >= 0.5; })) ++row.reached;
+        if (success.back() >= 0.5) ++row.reached_at_end;
       }
     } catch (const std::exception&) {
       // a done run whose metrics cannot be read shows as done with no figures
@@ -227,7 +230,8 @@ void print_sweep_table(const Sweep& sweep) {
   std::printf("\nsweep %s: %zu runs:", sweep.name.c_str(), sweep.runs.size());
   for (RunState s : {RunState::done, RunState::running, RunState::interrupted, RunState::failed, RunState::pending})
     if (counts[s]) std::printf("  %d %s", counts[s], to_string(s));
-  std::printf("\n\n  %-28s %6s  %-22s %s\n", "method", "done", "final eval return", "reached the goal");
+  std::printf("\n\n  %-28s %6s  %-22s %s\n", "method", "done", "final eval return",
+              "reached the goal in an evaluation");
   for (const auto& label : order) {
     const Row& row = rows[label];
     double mean = 0, var = 0;
@@ -238,7 +242,9 @@ void print_sweep_table(const Sweep& sweep) {
     char done[32], ret[64] = "-", reached[48] = "-";
     std::snprintf(done, sizeof done, "%d/%d", row.done, row.runs);
     if (!row.returns.empty()) std::snprintf(ret, sizeof ret, "%.1f +/- %.1f", mean, sd);
-    if (row.with_success > 0) std::snprintf(reached, sizeof reached, "%d of %d seeds", row.reached, row.with_success);
+    if (row.with_success > 0)
+      std::snprintf(reached, sizeof reached, "%d of %d seeds (%d at the end)", row.reached, row.with_success,
+                    row.reached_at_end);
     std::printf("  %-28s %6s  %-22s %s\n", label.c_str(), done, ret, reached);
   }
   std::printf("\n  runs: %s   plot: xplore plot %s -o fig.png\n", sweep.dir.c_str(), sweep.dir.c_str());

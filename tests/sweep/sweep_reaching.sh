@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Learning check over a sweep: runs every run of a sweep file (into WORK_DIR), then checks
 # how many seeds of each named variant reached the goal, as `xplore sweep status` counts
-# them (final eval_success >= 0.5):
+# them (eval_success >= 0.5 in any evaluation; the table also says how many at the end):
 #   sweep_reaching.sh XPLORE SWEEP WORK_DIR LABEL:AT_LEAST:AT_MOST...
 set -euo pipefail
 xplore=$1 sweep=$2 work=$3
@@ -12,7 +12,7 @@ sed -n '/^sweep .*runs:/,$p' "$work/sweep.txt"
 ok=true
 for claim in "$@"; do
   IFS=: read -r label at_least at_most <<<"$claim"
-  reached=$(awk -v l="$label" '$1 == l && / of [0-9]+ seeds$/ { print $(NF - 3) }' "$work/sweep.txt")
+  reached=$(awk -v l="$label" '$1 == l && / of [0-9]+ seeds \([0-9]+ at the end\)$/ { print $(NF - 7) }' "$work/sweep.txt")
   if [[ -z $reached ]]; then
     echo "no outcome for '$label'"; ok=false
   elif ((reached < at_least || reached > at_most)); then
