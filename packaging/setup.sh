@@ -11,6 +11,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox
   clang-14 libclang-rt-14-dev  # tests/fuzz: the libFuzzer targets
+  python3-dev python3-venv  # the Python package (packaging/python_env.sh makes its venv)
   file  # cpack -G DEB (packaging/debian.cmake) finds the ELF files with it
 )
 
