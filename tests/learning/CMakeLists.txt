@@ -14,6 +14,16 @@ add_test(NAME learning.pendulum_td3_cem
           ${CMAKE_CURRENT_BINARY_DIR}/pendulum_td3_cem eval_return -200)
 set_tests_properties(learning.pendulum_td3_cem PROPERTIES LABELS learning TIMEOUT 600)
 
+# ... and meets the same bar on Gymnasium's own Pendulum-v1, hosted by gymnasium/Env-v0 in
+# the command line's embedded interpreter (issue 19; seed 2: -127.7 at 8000 steps)
+if(TARGET gymnasium)
+  add_test(NAME learning.pendulum_td3_cem_gymnasium
+    COMMAND ${expect} $<TARGET_FILE:xplore> ${PROJECT_SOURCE_DIR}/experiments/pendulum_td3_cem.toml
+            ${CMAKE_CURRENT_BINARY_DIR}/pendulum_td3_cem_gymnasium eval_return -200
+            --set "env={ id = \"gymnasium/Env-v0\", gymnasium_id = \"Pendulum-v1\" }")
+  set_tests_properties(learning.pendulum_td3_cem_gymnasium PROPERTIES LABELS learning TIMEOUT 600)
+endif()
+
 # TD3 (td3_cem's actor option) at RLtools' benchmark settings, the speed check's manifest,
 # also learns: one greedy evaluation (10 episodes) after its 10000 steps returns at least
 # -400 (seed 1: -121; seeds 1-8: -116 to -197; the untrained actor: -1306)
