@@ -62,8 +62,10 @@ get_target_property(_xplore_soversion xplore_sdk SOVERSION)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/deb/shlibs "libxplore_sdk ${_xplore_soversion} xplore (>= ${PROJECT_VERSION})\n")
 set(CPACK_DEBIAN_XPLORE_PACKAGE_CONTROL_EXTRA ${CMAKE_CURRENT_BINARY_DIR}/deb/shlibs)
 # xplore plot draws with gnuplot; xplore render writes MP4 through ffmpeg and draws the
-# MuJoCo scenes offscreen through EGL (Mesa, llvmpipe where there is no GPU)
+# MuJoCo scenes offscreen through EGL (Mesa, llvmpipe where there is no GPU); the gymnasium
+# plugin loads libpython at run time (no link, so no shlibs entry) and needs NumPy
 set(CPACK_DEBIAN_XPLORE_PACKAGE_RECOMMENDS "gnuplot-nox, ffmpeg, libegl1, libegl-mesa0, libgl1-mesa-dri")
+set(CPACK_DEBIAN_XPLORE_PACKAGE_SUGGESTS "libpython3.11, python3-numpy")
 
 set(CPACK_DEBIAN_SDK_PACKAGE_NAME xplore-sdk)
 set(CPACK_DEBIAN_SDK_PACKAGE_SECTION libdevel)

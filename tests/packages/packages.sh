@@ -101,7 +101,10 @@ for path in $loaded; do
 done
 for so in "${plugins[@]}"; do
   t=$SECONDS
-  "$xplore" check "$root/usr/lib/xplore/plugins/$so" >"$work/check-$so.txt" 2>&1 ||
+  # gymnasium/Env-v0 hosts the Gymnasium env it is told to: one to check it on
+  sets=()
+  [[ $so == xplore_gymnasium.so ]] && sets=(--set gymnasium_id=CartPole-v1)
+  "$xplore" check "$root/usr/lib/xplore/plugins/$so" "${sets[@]}" >"$work/check-$so.txt" 2>&1 ||
     fail "xplore check $so: $(tail -n 20 "$work/check-$so.txt")"
   echo "xplore check $so: $(tail -n 1 "$work/check-$so.txt") ($((SECONDS - t)) s)"
 done
