@@ -47,14 +47,6 @@ double interpolate(const Series& s, double x) {
 // column existed: a two-actor method's episodes all count as interaction.
 std::string episode_column(const RunRecord& r) { return r.has_column("env_episodes") ? "env_episodes" : "episodes"; }
 
-using Groups = std::map<std::pair<std::string, std::string>, std::vector<const RunRecord*>>;
-
-Groups group(const std::vector<RunRecord>& runs) {
-  Groups g;
-  for (const auto& r : runs) g[{r.task, r.method}].push_back(&r);
-  return g;
-}
-
 // mean and std across series on the grid of the longest one
 Curve combine(const std::string& task, const std::string& method, const std::vector<Series>& series) {
   Curve c{task, method, {}, {}, {}, {}};
@@ -102,7 +94,7 @@ std::vector<double> gaussian_smooth(const std::vector<double>& y, double sigma) 
 std::vector<Curve> aggregate(const std::vector<RunRecord>& runs, const std::string& xc, const std::string& yc,
                              double sigma) {
   std::vector<Curve> curves;
-  for (const auto& [key, members] : group(runs)) {
+  for (const auto& [key, members] : group_by_task_and_method(runs)) {
     std::vector<Series> series;
     for (const auto* r : members) {
       Series s = points(*r, xc, yc);
@@ -223,7 +215,7 @@ void draw_with_gnuplot(const std::vector<Curve>& curves, const fs::path& out, co
 std::vector<MilestoneRow> milestone_table(const std::vector<RunRecord>& runs, const std::string& yc,
                                           const std::vector<double>& milestones) {
   std::vector<MilestoneRow> table;
-  for (const auto& [key, members] : group(runs)) {
+  for (const auto& [key, members] : group_by_task_and_method(runs)) {
     std::vector<Series> series;
     for (const auto* r : members) {
       Series s = points(*r, episode_column(*r), yc);

@@ -97,15 +97,7 @@ std::string mean_std(const Spread& s, int digits = 1) {
 }
 
 using Group = std::vector<const RunRecord*>;
-using Groups = std::map<std::pair<std::string, std::string>, Group>;
-
-Groups group(const std::vector<RunRecord>& runs) {
-  Groups g;
-  for (const auto& r : runs) g[{r.task, r.method}].push_back(&r);
-  for (auto& [key, members] : g)
-    std::sort(members.begin(), members.end(), [](auto* a, auto* b) { return a->seed < b->seed; });
-  return g;
-}
+using Groups = RunGroups;
 
 // Final (last row) and best (largest row) of a column, per run of a group.
 void results_table(std::ostream& md, const Groups& groups, const std::string& column, const std::string& what,
@@ -280,7 +272,7 @@ fs::path write_report(const std::vector<RunRecord>& runs, const ReportOptions& o
   if (runs.empty()) throw std::runtime_error("no runs to report");
   fs::create_directories(o.out);
   const auto all = with_policies(runs);
-  const Groups groups = group(all);
+  const Groups groups = group_by_task_and_method(all);
 
   std::ostringstream md;
   md << "# " << fs::absolute(o.out).lexically_normal().filename().string() << ": results\n\n";
@@ -325,7 +317,7 @@ fs::path write_report(const std::vector<RunRecord>& runs, const ReportOptions& o
   }
 
   md << "\n## Settings\n\n";
-  settings_section(md, group(runs));
+  settings_section(md, group_by_task_and_method(runs));
   md << "\n## Provenance\n\n";
   provenance_section(md, runs, fs::absolute(o.out));
 

@@ -81,4 +81,12 @@ std::vector<fs::path> find_runs(const std::vector<std::string>& args) {
   return out;
 }
 
+RunGroups group_by_task_and_method(const std::vector<RunRecord>& runs) {
+  RunGroups g;
+  for (const auto& r : runs) g[{r.task, r.method}].push_back(&r);
+  for (auto& [key, members] : g)
+    std::sort(members.begin(), members.end(), [](auto* a, auto* b) { return a->seed < b->seed; });
+  return g;
+}
+
 }  // namespace xplore::kernel

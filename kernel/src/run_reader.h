@@ -27,6 +27,10 @@ struct RunRecord {
 // naming the folder and what is missing.
 RunRecord read_run(const std::filesystem::path& dir);
 
+// Runs grouped by (task, method), each group sorted by seed: a curve, a table row.
+using RunGroups = std::map<std::pair<std::string, std::string>, std::vector<const RunRecord*>>;
+RunGroups group_by_task_and_method(const std::vector<RunRecord>& runs);
+
 // Run folders given on the command line: each argument is a run folder, or a folder that
 // holds run folders somewhere below it.
 std::vector<std::filesystem::path> find_runs(const std::vector<std::string>& args);

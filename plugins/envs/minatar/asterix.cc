@@ -6,7 +6,7 @@
 namespace xplore::minatar {
 namespace {
 
-constexpr Layer kLayers[] = {
+constexpr Layer kAsterixLayers[] = {
     {Asterix::trail, {90, 80, 120}},
     {Asterix::gold, {245, 200, 60}},
     {Asterix::enemy, {210, 60, 70}},
@@ -133,6 +133,6 @@ void Asterix::load(StateReader& in) {
   s_ = s;
 }
 
-std::span<const Layer> Asterix::layers() const { return kLayers; }
+std::span<const Layer> Asterix::layers() const { return kAsterixLayers; }
 
 }  // namespace xplore::minatar

@@ -14,7 +14,7 @@ constexpr int kReverse[4] = {Breakout::down_right, Breakout::down_left, Breakout
 constexpr int kStepX[4] = {-1, 1, 1, -1};
 constexpr int kStepY[4] = {-1, -1, 1, 1};
 
-constexpr Layer kLayers[] = {
+constexpr Layer kBreakoutLayers[] = {
     {Breakout::brick, {196, 72, 60}},
     {Breakout::trail, {120, 96, 40}},
     {Breakout::ball, {250, 214, 80}},
@@ -128,6 +128,6 @@ void Breakout::load(StateReader& in) {
   s_ = s;
 }
 
-std::span<const Layer> Breakout::layers() const { return kLayers; }
+std::span<const Layer> Breakout::layers() const { return kBreakoutLayers; }
 
 }  // namespace xplore::minatar

@@ -7,7 +7,7 @@
 namespace xplore::minatar {
 namespace {
 
-constexpr Layer kLayers[] = {
+constexpr Layer kFreewayLayers[] = {
     {Freeway::speed5, {70, 70, 150}},   {Freeway::speed4, {70, 110, 170}}, {Freeway::speed3, {70, 150, 170}},
     {Freeway::speed2, {90, 170, 130}},  {Freeway::speed1, {130, 190, 90}}, {Freeway::car, {220, 80, 70}},
     {Freeway::chicken, {250, 230, 90}},
@@ -116,6 +116,6 @@ void Freeway::load(StateReader& in) {
   s_ = s;
 }
 
-std::span<const Layer> Freeway::layers() const { return kLayers; }
+std::span<const Layer> Freeway::layers() const { return kFreewayLayers; }
 
 }  // namespace xplore::minatar

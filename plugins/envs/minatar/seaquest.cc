@@ -8,7 +8,7 @@ namespace {
 
 using Mover = Seaquest::Mover;
 
-constexpr Layer kLayers[] = {
+constexpr Layer kSeaquestLayers[] = {
     {Seaquest::oxygen_gauge, {60, 140, 220}},   {Seaquest::diver_gauge, {120, 220, 140}},
     {Seaquest::trail, {70, 70, 100}},           {Seaquest::diver, {120, 230, 150}},
     {Seaquest::enemy_fish, {230, 130, 60}},     {Seaquest::enemy_sub, {200, 60, 70}},
@@ -296,6 +296,6 @@ void Seaquest::load(StateReader& in) {
   s_ = std::move(s);
 }
 
-std::span<const Layer> Seaquest::layers() const { return kLayers; }
+std::span<const Layer> Seaquest::layers() const { return kSeaquestLayers; }
 
 }  // namespace xplore::minatar

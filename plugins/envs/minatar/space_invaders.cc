@@ -9,7 +9,7 @@ namespace {
 
 using Map = SpaceInvaders::Map;
 
-constexpr Layer kLayers[] = {
+constexpr Layer kSpaceInvadersLayers[] = {
     {SpaceInvaders::alien, {130, 220, 120}},          {SpaceInvaders::alien_left, {110, 210, 150}},
     {SpaceInvaders::alien_right, {150, 220, 100}},    {SpaceInvaders::enemy_bullet, {240, 80, 90}},
     {SpaceInvaders::friendly_bullet, {250, 235, 120}}, {SpaceInvaders::cannon, {110, 170, 250}},
@@ -182,6 +182,6 @@ void SpaceInvaders::load(StateReader& in) {
   s_ = s;
 }
 
-std::span<const Layer> SpaceInvaders::layers() const { return kLayers; }
+std::span<const Layer> SpaceInvaders::layers() const { return kSpaceInvadersLayers; }
 
 }  // namespace xplore::minatar
