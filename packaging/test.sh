@@ -18,7 +18,9 @@ if [[ $sanitize != 1 ]]; then
   exit "$status"
 fi
 
-# The sanitizer build: -O1 keeps Eigen fast enough to test and the build short. Built:
+# The sanitizer build: -O1 keeps Eigen fast enough to test and the build short, and so
+# does a unity build (CMAKE_UNITY_BUILD: each target's sources compiled in batches, so
+# Eigen's and GoogleTest's headers are parsed once a batch, not once a file). Built:
 # every unit test (the MuJoCo ones included: they add about 2 CPU-minutes to the build,
 # 125 s, as the plugin's sources compile into each of their three programs and into
 # bullet_cheetah_test's cross-engine checks, and about 20 s to the run), kernel_test
@@ -30,7 +32,7 @@ fi
 start=$SECONDS
 asan=${XPLORE_ASAN_BUILD_DIR:-$root/build-asan}
 flags="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
-cmake -S "$root" -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+cmake -S "$root" -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DCMAKE_UNITY_BUILD=ON \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" -DCMAKE_SHARED_LINKER_FLAGS="$flags" \
   -DCMAKE_MODULE_LINKER_FLAGS="$flags" -DXPLORE_EXCLUDE_PLUGINS= \
   -DXPLORE_COMPARE_WITH="${XPLORE_BUILD_DIR:-$root/build}/bin/xplore" >/dev/null
@@ -73,7 +75,7 @@ echo "sanitizers: ${#targets[@]} test programs built in ${built} s, run in $((SE
 start=$SECONDS
 tsan=${XPLORE_TSAN_BUILD_DIR:-$root/build-tsan}
 flags="-fsanitize=thread -fno-omit-frame-pointer"
-cmake -S "$root" -B "$tsan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+cmake -S "$root" -B "$tsan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DCMAKE_UNITY_BUILD=ON \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" -DCMAKE_SHARED_LINKER_FLAGS="$flags" \
   -DCMAKE_MODULE_LINKER_FLAGS="$flags" -DXPLORE_EXCLUDE_PLUGINS= >/dev/null
 runs=("nn_gemm_test --gtest_filter=Gemm.ResultsAreBitIdenticalAtAnyThreadCount:GemmPaths.*:ParallelFor.*"
