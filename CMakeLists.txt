@@ -12,6 +12,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(XPLORE_BUILD_TESTS "Build the test suite" ON)
+# the Python package (kernel/python) and the gymnasium env plugin, which need a Python with
+# nanobind and Gymnasium (packaging/python_env.sh makes one)
+option(XPLORE_PYTHON "Build the Python package and the gymnasium plugin" ON)
 
 include(GNUInstallDirs)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

@@ -4,6 +4,10 @@
 # package finds its plugins at lib/xplore/plugins and the command line at bin/xplore in both.
 # Built when the Python that CMake finds has nanobind (packaging/python_env.sh makes such a
 # virtual environment; `pip install .` brings its own).
+if(NOT XPLORE_PYTHON)
+  message(STATUS "Python package left out: XPLORE_PYTHON is OFF")
+  return()
+endif()
 find_package(Python 3.9 COMPONENTS Interpreter Development.Module)
 if(Python_FOUND)
   execute_process(COMMAND ${Python_EXECUTABLE} -m nanobind --cmake_dir OUTPUT_VARIABLE nanobind_dir

@@ -1,5 +1,9 @@
 # gymnasium/Env-v0: the plugin (no Python in it) and its host library (all the Python),
 # which lands in gymnasium/ below the plugin folder, where the loader does not look.
+if(NOT XPLORE_PYTHON)
+  message(STATUS "plugins/envs/gymnasium left out: XPLORE_PYTHON is OFF")
+  return()
+endif()
 find_package(Python 3.9 COMPONENTS Interpreter Development.Module)
 if(NOT Python_FOUND)
   message(STATUS "plugins/envs/gymnasium left out: no Python headers (python3-dev)")
