@@ -753,9 +753,10 @@ TEST(MinAtarPlugin, RegistersFiveGamesWithImageShapes) {
   EXPECT_EQ(d->abi_version, kAbiVersion);
   EXPECT_STREQ(d->plugin_name, "minatar");
   const std::vector<std::size_t> channels = {4, 7, 4, 10, 6};
-  std::set<std::string> ids;
+  std::set<std::string> ids, expected;
   for (const ComponentEntry& e : d->components()->entries()) ids.insert(e.id);
-  EXPECT_EQ(ids, std::set<std::string>(kIds.begin(), kIds.end()));
+  for (const auto& id : kIds) expected.insert({id, id.substr(0, id.size() - 1) + "1"});  // -v0 and -v1
+  EXPECT_EQ(ids, expected);
   for (std::size_t i = 0; i < kIds.size(); ++i) {
     auto env = make(kIds[i]);
     const EnvSpec& spec = env->spec();
@@ -776,6 +777,36 @@ TEST(MinAtarPlugin, RegistersFiveGamesWithImageShapes) {
   Params bad;
   bad.set("sticky_action_prob", 1.5);
   EXPECT_THROW(apply_schema(entry("minatar/Breakout-v0").schema, bad), ParamError);
+}
+
+// The -v1 ids take MinAtar's minimal action sets (minatar's Environment.minimal_action_set():
+// breakout [0, 1, 3], freeway [0, 2, 4], asterix [0, 1, 2, 3, 4], seaquest all six,
+// space_invaders [0, 1, 3, 5]); index i plays the set's i-th action
+TEST(MinAtarPlugin, V1IdsTakeTheMinimalActionSets) {
+  const std::vector<std::pair<std::string, std::vector<Action>>> sets = {
+      {"minatar/Breakout-v1", {noop, left, right}},
+      {"minatar/Freeway-v1", {noop, up, down}},
+      {"minatar/Asterix-v1", {noop, left, up, right, down}},
+      {"minatar/Seaquest-v1", {noop, left, up, right, down, fire}},
+      {"minatar/SpaceInvaders-v1", {noop, left, right, fire}}};
+  for (const auto& [id, actions] : sets) {
+    Params p;
+    p.set("sticky_action_prob", 0.0);
+    auto env = entry(id).make_env(apply_schema(entry(id).schema, p), EnvContext{"test"});
+    auto* game_env = dynamic_cast<GameEnv*>(env.get());
+    ASSERT_NE(game_env, nullptr) << id;
+    EXPECT_EQ(env->spec().action.n(), static_cast<std::int64_t>(actions.size())) << id;
+    std::vector<float> obs(env->spec().observation.dim());
+    for (std::size_t i = 0; i < actions.size(); ++i) {
+      env->reset(1, obs);
+      const float a = static_cast<float>(i);
+      env->step(std::span<const float>(&a, 1), obs);
+      EXPECT_EQ(game_env->last_action(), actions[i]) << id << " index " << i;
+    }
+    env->reset(1, obs);
+    const float out_of_set = static_cast<float>(actions.size());
+    EXPECT_THROW(env->step(std::span<const float>(&out_of_set, 1), obs), EnvUsageError) << id;
+  }
 }
 
 TEST(MinAtarEnv, KeepsTheEnvProtocol) {

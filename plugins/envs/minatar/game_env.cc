@@ -27,8 +27,9 @@ EnvConfig env_config_from(const Params& p) {
   return c;
 }
 
-GameEnv::GameEnv(std::string id, std::unique_ptr<Game> game, EnvConfig config)
-    : id_(std::move(id)), game_(std::move(game)), config_(config), grid_(game_->channels()) {
+GameEnv::GameEnv(std::string id, std::unique_ptr<Game> game, EnvConfig config, std::span<const Action> actions)
+    : id_(std::move(id)), game_(std::move(game)), config_(config), actions_(actions.begin(), actions.end()),
+      grid_(game_->channels()) {
   if (!(config_.sticky_action_prob >= 0.0 && config_.sticky_action_prob <= 1.0)) {
     throw ParamError("sticky_action_prob", "sticky_action_prob must lie in [0, 1], found " +
                                                std::to_string(config_.sticky_action_prob));
@@ -39,7 +40,7 @@ GameEnv::GameEnv(std::string id, std::unique_ptr<Game> game, EnvConfig config)
   }
   const auto channels = static_cast<std::size_t>(game_->channels());
   spec_.observation = Space::box(kSize * kSize * channels, 0.0f, 1.0f);
-  spec_.action = Space::discrete(kNumActions);
+  spec_.action = Space::discrete(static_cast<std::int64_t>(actions_.size()));
   spec_.max_episode_steps = config_.max_episode_steps;
   spec_.observation_shape = {kSize, kSize, channels};
 }
@@ -76,10 +77,11 @@ StepResult GameEnv::step(std::span<const float> action, std::span<float> observa
   }
   check_observation(observation);
   if (!spec_.action.contains(action)) {
-    throw EnvUsageError(id_ + ": action must be an integer in [0, 5] (Discrete(6)), found " +
-                        std::to_string(action[0]));
+    const std::string n = std::to_string(actions_.size());
+    throw EnvUsageError(id_ + ": action must be an integer in [0, " + std::to_string(actions_.size() - 1) +
+                        "] (Discrete(" + n + ")), found " + std::to_string(action[0]));
   }
-  auto chosen = static_cast<Action>(static_cast<int>(action[0]));
+  Action chosen = actions_[static_cast<std::size_t>(action[0])];
   // sticky actions: one draw every step, as MinAtar draws one whatever the probability
   if (rng_.uniform() < config_.sticky_action_prob) chosen = last_action_;
   last_action_ = chosen;

@@ -131,12 +131,22 @@ ParamSchema env_schema(bool ramping);
 // Reads an EnvConfig from parameters validated against env_schema().
 EnvConfig env_config_from(const Params& p);
 
-// A Game as an xplore Env: Discrete(6) actions, a Box(10*10*C, [0, 1]) observation with
-// image shape (10, 10, C), sticky actions, truncation, rendering and exact save/load.
+// MinAtar's minimal action sets (its Environment.minimal_action_set()): the -v1 ids' actions.
+inline constexpr Action kBreakoutActions[] = {noop, left, right};
+inline constexpr Action kFreewayActions[] = {noop, up, down};
+inline constexpr Action kAsterixActions[] = {noop, left, up, right, down};
+inline constexpr Action kSeaquestActions[] = {noop, left, up, right, down, fire};
+inline constexpr Action kSpaceInvadersActions[] = {noop, left, right, fire};
+inline constexpr Action kAllActions[] = {noop, left, up, right, down, fire};
+
+// A Game as an xplore Env: Discrete(k) actions (index i plays actions[i]: the full six for
+// -v0, a minimal set for -v1), a Box(10*10*C, [0, 1]) observation with image shape
+// (10, 10, C), sticky actions, truncation, rendering and exact save/load.
 class GameEnv : public Env {
  public:
   // Takes ownership of `game`; `id` names the env in messages.
-  GameEnv(std::string id, std::unique_ptr<Game> game, EnvConfig config);
+  GameEnv(std::string id, std::unique_ptr<Game> game, EnvConfig config,
+          std::span<const Action> actions = kAllActions);
 
   const EnvSpec& spec() const override { return spec_; }
   void reset(std::optional<std::uint64_t> seed, std::span<float> observation) override;
@@ -161,6 +171,7 @@ class GameEnv : public Env {
   std::string id_;
   std::unique_ptr<Game> game_;
   EnvConfig config_;
+  std::vector<Action> actions_;
   EnvSpec spec_;
   Grid grid_;
   Rng rng_{0};
