@@ -7,14 +7,18 @@ set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 venv=${XPLORE_VENV:-$root/.venv}
 requirements=$root/packaging/python-requirements.txt
+# installed without their dependencies: minatar's list pulls in PyTorch, which only its
+# example agents use (the tests compare against its games, which need NumPy alone)
+no_deps=(minatar==1.0.15)
 if [[ ! -x $venv/bin/python ]]; then
   echo "python: making $venv" >&2
   /usr/bin/python3 -m venv "$venv"
 fi
 stamp=$venv/.xplore-requirements
-if ! cmp -s "$requirements" "$stamp"; then
+if ! cmp -s <(cat "$requirements"; echo "${no_deps[*]}") "$stamp"; then
   echo "python: installing $(grep -cv '^\s*\(#\|$\)' "$requirements") packages from PyPI into $venv" >&2
   "$venv/bin/python" -m pip install --quiet --disable-pip-version-check -r "$requirements" >&2
-  cp "$requirements" "$stamp"
+  "$venv/bin/python" -m pip install --quiet --disable-pip-version-check --no-deps "${no_deps[@]}" >&2
+  { cat "$requirements"; echo "${no_deps[*]}"; } >"$stamp"
 fi
 echo "$venv/bin/python"
