@@ -1,65 +1,102 @@
 """minatar/ against the minatar package, step for step, fed the same random draws.
 
-Breakout draws once an episode (the ball's start side, randint(2) in MinAtar); with sticky
-actions off, that is its only draw. MinAtar's draws are made to be Xplore's: the start
-Xplore drew is read off its first observation and handed to MinAtar's game through a
-stand-in for its RandomState, which refuses any other draw. The other four games draw
-every frame, and are not compared here (issue 19 notes what that needs)."""
+MinAtar draws from a numpy RandomState; Xplore's games draw from xplore::Rng. The
+stand-in below answers MinAtar's RandomState calls from xplore::Rng's own stream
+(re-implemented here from sdk/src/rng.cc), one Xplore draw for each value MinAtar asks
+for, in the order MinAtar asks: rand() is Rng::uniform() (the sticky-action draw of every
+step), randint(low, high) is low + Rng::integer(high - low), and rand(n), which Freeway
+uses only as sign(rand(n) - 0.5) for its cars' directions, is n draws of Rng::integer(2)
+read as 0.25 (negative) or 0.75. Any other call fails the test. So both games see the same
+numbers and must give the same states, rewards and ends, sticky actions included.
+
+Breakout and Freeway are compared. Asterix, Seaquest and Space Invaders draw in other
+forms every frame (choices of lanes, sides and shots); each needs its own mapping here.
+"""
 import numpy as np
 import pytest
 
+import minatar  # packaging/python_env.sh installs it (without its dependencies)
 import xplore
 
-import minatar  # packaging/python_env.sh installs it (without its dependencies)
+MASK = (1 << 64) - 1
+GOLDEN = 0x9E3779B97F4A7C15
 
 
-class Draws:
-    """A RandomState whose only answer is the planned randint(2)."""
+def mix(z):
+    z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & MASK
+    z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & MASK
+    return z ^ (z >> 31)
 
-    def __init__(self, start):
-        self.start = start
 
-    def randint(self, n):
-        assert n == 2, f"MinAtar asked for randint({n}), which the plan does not hold"
-        return self.start
+class XploreDraws:
+    """A RandomState whose answers are xplore::Rng(seed)'s draws."""
+
+    def __init__(self, seed):
+        self.key, self.counter = mix((seed + GOLDEN) & MASK), 0
+
+    def next_u64(self):
+        self.counter += 1
+        return mix((self.key + GOLDEN * self.counter) & MASK)
+
+    def integer(self, n):
+        return (self.next_u64() * n) >> 64
+
+    def rand(self, *size):
+        if not size:
+            return float(np.float32((self.next_u64() >> 40) * 2.0 ** -24))
+        return np.array([0.25 if self.integer(2) == 0 else 0.75 for _ in range(size[0])])
+
+    def randint(self, low, high=None, size=None):
+        if high is None:
+            low, high = 0, low
+        if size is None:
+            return low + self.integer(high - low)
+        return np.array([low + self.integer(high - low) for _ in range(size)])
 
     def __getattr__(self, name):
-        raise AssertionError(f"MinAtar drew with {name}, which the plan does not hold")
+        raise AssertionError(f"MinAtar drew with RandomState.{name}, which this stand-in does not map")
 
 
+def follow(rng, full, obs, column_of):
+    """Mostly steer toward a column (long episodes), else a random action."""
+    if rng.random() < 0.3:
+        return int(rng.integers(len(full)))
+    return full.index(column_of(obs))
+
+
+def breakout_policy(obs):
+    ball, paddle = np.argwhere(obs[:, :, 1])[0][1], np.argwhere(obs[9, :, 0])[0][0]
+    return 0 if ball == paddle else (1 if ball < paddle else 3)
+
+
+def freeway_policy(obs):
+    return 2  # up: cross, get hit, cross again
+
+
+@pytest.mark.parametrize("game,name,policy", [("breakout", "Breakout", breakout_policy),
+                                              ("freeway", "Freeway", freeway_policy)])
 @pytest.mark.parametrize("version", ["v0", "v1"])
-def test_breakout_step_for_step(version):
-    x = xplore.make(f"minatar/Breakout-{version}", sticky_action_prob=0.0)
-    full = [0, 1, 2, 3, 4, 5] if version == "v0" else minatar.Environment("breakout").minimal_action_set()
+def test_step_for_step(game, name, policy, version):
+    x = xplore.make(f"minatar/{name}-{version}")  # sticky actions at MinAtar's 0.1
+    full = list(range(6)) if version == "v0" else minatar.Environment(game).minimal_action_set()
     assert x.action_space.n == len(full)
     rng = np.random.default_rng(0)
-    steps = starts = rewards = 0
-
-    def policy(obs):
-        # mostly follow the ball with the paddle (long episodes that break bricks), else random
-        if rng.random() < 0.2:
-            return int(rng.integers(len(full)))
-        ball, paddle = np.argwhere(obs[:, :, 1])[0][1], np.argwhere(obs[9, :, 0])[0][0]
-        want = 0 if ball == paddle else (1 if ball < paddle else 3)
-        return full.index(want)
-
-    for episode in range(100):
-        obs, _ = x.reset(seed=episode)
-        start = 1 if obs[3, 9, 1] else 0  # the ball on row 3, at the right wall or the left
-        assert obs[3, 9 * start, 1] == 1
-        m = minatar.Environment("breakout", sticky_action_prob=0.0)
-        m.env.random = Draws(start)
+    steps = rewards = 0
+    for episode in range(6 if game == "freeway" else 100):
+        seed = 1000 + episode
+        obs, _ = x.reset(seed=seed)
+        m = minatar.Environment(game, sticky_action_prob=0.1)  # a new one: last action noop, as Xplore's
+        m.random = m.env.random = XploreDraws(seed)
         m.reset()
-        starts += start
         np.testing.assert_array_equal(obs, m.state().astype(np.float32), err_msg=f"episode {episode} start")
         for t in range(10000):
-            a = policy(obs)
+            a = follow(rng, full, obs, policy)
             obs, reward, terminated, truncated, _ = x.step(a)
             m_reward, m_terminal = m.act(full[a])
-            assert reward == m_reward and terminated == m_terminal, f"episode {episode} step {t}"
-            rewards += reward
-            np.testing.assert_array_equal(obs, m.state().astype(np.float32), err_msg=f"episode {episode} step {t}")
-            steps += 1
+            where = f"episode {episode} step {t}"
+            assert (reward, terminated) == (m_reward, m_terminal), where
+            np.testing.assert_array_equal(obs, m.state().astype(np.float32), err_msg=where)
+            steps, rewards = steps + 1, rewards + reward
             if terminated or truncated:
                 break
-    assert 0 < starts < 100 and steps > 1000 and rewards > 30  # both starts, whole episodes, bricks broken
+    assert steps > 1000 and rewards > 20  # whole episodes, scoring
