@@ -9,8 +9,11 @@ uses only as sign(rand(n) - 0.5) for its cars' directions, is n draws of Rng::in
 read as 0.25 (negative) or 0.75. Any other call fails the test. So both games see the same
 numbers and must give the same states, rewards and ends, sticky actions included.
 
-Breakout and Freeway are compared. Asterix, Seaquest and Space Invaders draw in other
-forms every frame (choices of lanes, sides and shots); each needs its own mapping here.
+All five games are compared, -v0 (six actions) and -v1 (MinAtar's minimal sets), over
+whole episodes: Asterix's and Seaquest's spawns (rand() < 1/2 for a side, < 1/3 for gold
+or a sub, randint for a lane) take the same stand-in; Space Invaders draws nothing but
+the sticky action. (A uniform is a multiple of 2^-24, so comparing it with 1/3 in double,
+as MinAtar does, or with 1/3 in float, as Xplore does, decides alike.)
 """
 import numpy as np
 import pytest
@@ -57,11 +60,12 @@ class XploreDraws:
         raise AssertionError(f"MinAtar drew with RandomState.{name}, which this stand-in does not map")
 
 
-def follow(rng, full, obs, column_of):
-    """Mostly steer toward a column (long episodes), else a random action."""
-    if rng.random() < 0.3:
+def follow(rng, full, obs, steer):
+    """Mostly the game's steering (long episodes), else a random action; random alone for
+    games without one."""
+    if steer is None or rng.random() < 0.3:
         return int(rng.integers(len(full)))
-    return full.index(column_of(obs))
+    return full.index(steer(obs))
 
 
 def breakout_policy(obs):
@@ -73,16 +77,20 @@ def freeway_policy(obs):
     return 2  # up: cross, get hit, cross again
 
 
-@pytest.mark.parametrize("game,name,policy", [("breakout", "Breakout", breakout_policy),
-                                              ("freeway", "Freeway", freeway_policy)])
+GAMES = [("breakout", "Breakout", breakout_policy, 100), ("freeway", "Freeway", freeway_policy, 6),
+         ("asterix", "Asterix", None, 40), ("seaquest", "Seaquest", None, 60),
+         ("space_invaders", "SpaceInvaders", None, 30)]
+
+
+@pytest.mark.parametrize("game,name,policy,episodes", GAMES)
 @pytest.mark.parametrize("version", ["v0", "v1"])
-def test_step_for_step(game, name, policy, version):
+def test_step_for_step(game, name, policy, episodes, version):
     x = xplore.make(f"minatar/{name}-{version}")  # sticky actions at MinAtar's 0.1
     full = list(range(6)) if version == "v0" else minatar.Environment(game).minimal_action_set()
     assert x.action_space.n == len(full)
     rng = np.random.default_rng(0)
     steps = rewards = 0
-    for episode in range(6 if game == "freeway" else 100):
+    for episode in range(episodes):
         seed = 1000 + episode
         obs, _ = x.reset(seed=seed)
         m = minatar.Environment(game, sticky_action_prob=0.1)  # a new one: last action noop, as Xplore's
@@ -99,4 +107,5 @@ def test_step_for_step(game, name, policy, version):
             steps, rewards = steps + 1, rewards + reward
             if terminated or truncated:
                 break
-    assert steps > 1000 and rewards > 20  # whole episodes, scoring
+    print(f"{name}-{version}: {episodes} episodes, {steps} steps, return {rewards}")
+    assert steps > 1000 and rewards > 5  # whole episodes, scoring
