@@ -17,7 +17,10 @@ fi
 if [[ ! -f $build/build.ninja ]]; then
   cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release "${python_args[@]}" >/dev/null
 else
-  cmake "$build" "${python_args[@]}" >/dev/null  # a second or so: keeps the build's Python as asked
+  # configured before: again only where it was with another Python setting
+  for arg in "${python_args[@]}"; do
+    grep -qx "${arg#-D}" <(sed 's/:[A-Z]*=/=/' "$build/CMakeCache.txt") || { cmake "$build" "${python_args[@]}" >/dev/null; break; }
+  done
 fi
 cmake --build "$build" -j "$(nproc)"
 # the build's package, on the venv's path (an editable install of the build tree)

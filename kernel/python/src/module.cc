@@ -39,16 +39,16 @@ PluginLoader& loader() {
 }
 bool loaded = false;
 
-// Loads every plugin in `folders`, then XPLORE_PLUGIN_PATH's; returns "path: reason" for
-// each library that did not load. Later calls load nothing more.
+// Loads every plugin in `folders`, then XPLORE_PLUGIN_PATH's, the first time; returns
+// "path: reason" for each library that did not load then. Later calls load nothing and
+// return nothing, so each failure is reported once.
 std::vector<std::string> load_plugins(const std::vector<std::string>& folders, bool allow_writable) {
-  if (!loaded) {
-    loader().set_allow_writable(allow_writable);
-    std::vector<std::filesystem::path> paths(folders.begin(), folders.end());
-    for (auto& p : PluginLoader::default_search_path()) paths.push_back(p);  // XPLORE_PLUGIN_PATH
-    loader().load_folders(paths);
-    loaded = true;
-  }
+  if (loaded) return {};
+  loaded = true;
+  loader().set_allow_writable(allow_writable);
+  std::vector<std::filesystem::path> paths(folders.begin(), folders.end());
+  for (auto& p : PluginLoader::default_search_path()) paths.push_back(p);  // XPLORE_PLUGIN_PATH
+  loader().load_folders(paths);
   std::vector<std::string> failures;
   for (const auto& f : loader().failures()) failures.push_back(f.path.string() + ": " + f.reason);
   return failures;

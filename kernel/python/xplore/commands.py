@@ -40,12 +40,10 @@ def _sets(overrides: Overrides):
 
 
 def _call(args, echo: bool) -> str:
+    # the package's bin/xplore finds the package's plugins beside it, as an installed one does
     command = [plugins.command_line()] + [str(a) for a in args]
-    env = dict(os.environ)
-    # the package's plugins first, as xplore.make finds them
-    env["XPLORE_PLUGIN_PATH"] = os.pathsep.join(plugins.plugin_folders() + [p for p in [env.get("XPLORE_PLUGIN_PATH")] if p])
     lines = []
-    with subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env) as p:
+    with subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True) as p:
         for line in p.stdout:
             lines.append(line)
             if echo:

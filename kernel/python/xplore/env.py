@@ -14,19 +14,10 @@ import numpy as np
 
 from . import _core, plugins
 
-_loaded = False
-
-
-def _load():
-    global _loaded
-    if not _loaded:
-        plugins.load()
-        _loaded = True
-
 
 def env_ids():
     """Every env id of the loaded plugins (first-party and XPLORE_PLUGIN_PATH's)."""
-    _load()
+    plugins.load()
     return list(_core.env_ids())
 
 
@@ -74,7 +65,7 @@ class XploreEnv(gymnasium.Env):
 
     def __init__(self, xplore_id: str, render_mode: Optional[str] = None, render_width: int = 480,
                  render_height: int = 480, **params):
-        _load()
+        plugins.load()
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"xplore: render_mode {render_mode!r}: expected one of {self.metadata['render_modes']}")
         self._native = _core.NativeEnv(xplore_id, [f"{key}={_toml(value)}" for key, value in params.items()])

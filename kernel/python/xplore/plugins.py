@@ -14,8 +14,8 @@ def plugin_folders():
 
 
 def load():
-    """Loads every plugin once. A library that fails to load is a warning, as the command
-    line reports it, and the rest load."""
+    """Loads every plugin, the first time only (_core keeps count). A library that fails to
+    load is a warning, once, as the command line reports it, and the rest load."""
     allow = os.environ.get("XPLORE_ALLOW_WRITABLE_PLUGINS", "") == "1"
     for failure in _core.load_plugins(plugin_folders(), allow):
         warnings.warn(f"xplore: a plugin did not load: {failure}", RuntimeWarning, stacklevel=3)

@@ -13,5 +13,4 @@ def register_all():
         gym_id = _env.gymnasium_id(xplore_id)
         if gym_id in gymnasium.registry:
             continue
-        gymnasium.register(id=gym_id, entry_point="xplore.env:XploreEnv", kwargs={"xplore_id": xplore_id},
-                           disable_env_checker=False)
+        gymnasium.register(id=gym_id, entry_point="xplore.env:XploreEnv", kwargs={"xplore_id": xplore_id})

@@ -57,22 +57,19 @@ StepResult MountainCarContinuous::step(std::span<const float> action, std::span<
   const double dv = clipped ? (a < 0 ? -1.0 : 1.0) * kPower - slope
                             : static_cast<double>(a * static_cast<float>(kPower) - static_cast<float>(slope));
   double velocity, position;
-  bool at_wall;
   if (float_state) {
     constexpr float max_speed = static_cast<float>(kMaxSpeed);
     float v = static_cast<float>(velocity_) + static_cast<float>(dv);
     v = std::clamp(v, -max_speed, max_speed);
     float x = static_cast<float>(position_) + v;
     x = std::clamp(x, static_cast<float>(kMinPosition), static_cast<float>(kMaxPosition));
-    at_wall = x == static_cast<float>(kMinPosition);
-    if (at_wall && v < 0.0f) v = 0.0f;
+    if (x == static_cast<float>(kMinPosition) && v < 0.0f) v = 0.0f;
     velocity = v;
     position = x;
   } else {
     velocity = std::clamp(velocity_ + dv, -kMaxSpeed, kMaxSpeed);
     position = std::clamp(position_ + velocity, kMinPosition, kMaxPosition);
-    at_wall = position == kMinPosition;
-    if (at_wall && velocity < 0.0) velocity = 0.0;
+    if (position == kMinPosition && velocity < 0.0) velocity = 0.0;
   }
   // the goal test, in the state's precision (float32 against the bounds rounded to float32)
   const bool at_goal = float_state ? static_cast<float>(position) >= static_cast<float>(kGoalPosition) &&

@@ -120,13 +120,12 @@ Ref to_python(const ParamValue& v) {
   return to_dict(*std::get<std::shared_ptr<const Params>>(v));
 }
 
-// The floats of any array-like (np.asarray(x, float32).ravel()).
+// The floats of any array-like (np.asarray(x, float32).ravel(), which is contiguous).
 std::vector<float> floats_of(PyObject* numpy, PyObject* x, const std::string& what) {
   Ref array = check(PyObject_CallMethod(numpy, "asarray", "Os", x, "float32"), what);
   Ref flat = check(PyObject_CallMethod(array.get(), "ravel", nullptr), what);
-  Ref contiguous = check(PyObject_CallMethod(numpy, "ascontiguousarray", "O", flat.get()), what);
   Py_buffer view;
-  if (PyObject_GetBuffer(contiguous.get(), &view, PyBUF_C_CONTIGUOUS) != 0) check(nullptr, what);
+  if (PyObject_GetBuffer(flat.get(), &view, PyBUF_C_CONTIGUOUS) != 0) check(nullptr, what);
   std::vector<float> out(static_cast<std::size_t>(view.len) / sizeof(float));
   std::memcpy(out.data(), view.buf, out.size() * sizeof(float));
   PyBuffer_Release(&view);
@@ -169,12 +168,23 @@ class GymnasiumEnv final : public Env {
     try {
       init(c);
     } catch (...) {
-      numpy_ = Ref();  // references drop while the GIL is held
-      env_ = Ref();
-      reset_ = Ref();
-      step_ = Ref();
+      drop_references();
       throw;
     }
+  }
+
+  ~GymnasiumEnv() override {
+    if (!Py_IsInitialized()) return;
+    Gil gil;
+    if (env_) Ref(PyObject_CallMethod(env_.get(), "close", nullptr));
+    PyErr_Clear();
+    drop_references();
+  }
+
+ private:
+  // Python references drop while the GIL is held, so before the members' own destructors.
+  void drop_references() {
+    for (Ref* r : {&numpy_, &env_, &reset_, &step_, &act_shape_}) *r = Ref();
   }
 
   void init(const Config& c) {
@@ -215,7 +225,9 @@ class GymnasiumEnv final : public Env {
     std::vector<std::size_t> obs_shape, act_shape;
     spec_.observation = to_space(numpy_.get(), obs_space.get(), name_ + ": observation_space", obs_start_, obs_shape);
     spec_.action = to_space(numpy_.get(), act_space.get(), name_ + ": action_space", act_start_, act_shape);
-    act_shape_ = act_shape;
+    act_shape_ = check(PyTuple_New(static_cast<Py_ssize_t>(act_shape.size())), name_);
+    for (std::size_t i = 0; i < act_shape.size(); ++i)
+      PyTuple_SetItem(act_shape_.get(), static_cast<Py_ssize_t>(i), PyLong_FromSize_t(act_shape[i]));
     if (obs_shape.size() == 3) spec_.observation_shape = obs_shape;  // an image, channels last
     for (const Space* s : {&spec_.observation, &spec_.action})
       if (const std::string bad = s->validate(); !bad.empty()) throw std::runtime_error(name_ + ": " + bad);
@@ -236,17 +248,8 @@ class GymnasiumEnv final : public Env {
     step_ = check(PyObject_GetAttrString(env_.get(), "step"), name_);
   }
 
-  ~GymnasiumEnv() override {
-    if (!Py_IsInitialized()) return;
-    Gil gil;
-    if (env_) Ref(PyObject_CallMethod(env_.get(), "close", nullptr));
-    PyErr_Clear();
-    reset_ = Ref();
-    step_ = Ref();
-    env_ = Ref();
-    numpy_ = Ref();
-  }
 
+ public:
   const EnvSpec& spec() const override { return spec_; }
 
   void reset(std::optional<std::uint64_t> seed, std::span<float> observation) override {
@@ -295,7 +298,8 @@ class GymnasiumEnv final : public Env {
     return r;
   }
 
-  bool render(int width, int height, Frame& frame) override {
+  // Draws at the env's own size (the size asked for is a hint Gymnasium has no way to pass).
+  bool render(int, int, Frame& frame) override {
     Gil gil;
     Ref mode = check(PyObject_GetAttrString(env_.get(), "render_mode"), name_);
     if (mode.get() == Py_None) return false;  // made without render_mode: it draws nothing
@@ -313,8 +317,6 @@ class GymnasiumEnv final : public Env {
     }
     PyBuffer_Release(&view);
     if (!rgb) throw std::runtime_error(name_ + ": render returned no (height, width, 3) image; make it with render_mode = \"rgb_array\"");
-    (void)width;
-    (void)height;
     return true;
   }
 
@@ -331,10 +333,7 @@ class GymnasiumEnv final : public Env {
     for (std::size_t i = 0; i < action.size(); ++i)
       PyList_SetItem(list.get(), static_cast<Py_ssize_t>(i), PyFloat_FromDouble(action[i]));
     Ref array = check(PyObject_CallMethod(numpy_.get(), "asarray", "Os", list.get(), "float32"), name_);
-    Ref shape = check(PyTuple_New(static_cast<Py_ssize_t>(act_shape_.size())), name_);
-    for (std::size_t i = 0; i < act_shape_.size(); ++i)
-      PyTuple_SetItem(shape.get(), static_cast<Py_ssize_t>(i), PyLong_FromSize_t(act_shape_[i]));
-    return check(PyObject_CallMethod(array.get(), "reshape", "O", shape.get()), name_);
+    return check(PyObject_CallMethod(array.get(), "reshape", "O", act_shape_.get()), name_);
   }
 
   void write_observation(PyObject* obs, std::span<float> out) {
@@ -352,7 +351,7 @@ class GymnasiumEnv final : public Env {
   std::string name_;
   EnvSpec spec_;
   Ref numpy_, env_, reset_, step_;
-  std::vector<std::size_t> act_shape_;
+  Ref act_shape_;  // the Box action's shape, a tuple
   std::int64_t obs_start_ = 0, act_start_ = 0;
   bool started_ = false, running_ = false;
   int steps_ = 0;

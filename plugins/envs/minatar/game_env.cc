@@ -77,9 +77,8 @@ StepResult GameEnv::step(std::span<const float> action, std::span<float> observa
   }
   check_observation(observation);
   if (!spec_.action.contains(action)) {
-    const std::string n = std::to_string(actions_.size());
     throw EnvUsageError(id_ + ": action must be an integer in [0, " + std::to_string(actions_.size() - 1) +
-                        "] (Discrete(" + n + ")), found " + std::to_string(action[0]));
+                        "] (" + spec_.action.describe() + "), found " + std::to_string(action[0]));
   }
   Action chosen = actions_[static_cast<std::size_t>(action[0])];
   // sticky actions: one draw every step, as MinAtar draws one whatever the probability

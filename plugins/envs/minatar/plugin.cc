@@ -1,9 +1,7 @@
 // Registration of the MinAtar games: Breakout, Freeway, Asterix, Seaquest and Space Invaders.
 #include <memory>
-#include <iterator>
 #include <span>
 #include <string>
-#include <vector>
 
 #include "asterix.h"
 #include "breakout.h"
@@ -25,8 +23,7 @@ void add_game(ComponentRegistry& registry, const std::string& name, const std::s
               std::span<const Action> minimal, MakeGame make_game) {
   for (const bool v1 : {false, true}) {
     const std::string id = name + (v1 ? "-v1" : "-v0");
-    const std::vector<Action> actions = v1 ? std::vector<Action>(minimal.begin(), minimal.end())
-                                           : std::vector<Action>(std::begin(kAllActions), std::end(kAllActions));
+    const std::span<const Action> actions = v1 ? minimal : std::span<const Action>(kAllActions);  // static arrays
     const std::string what = summary + (v1 ? "; MinAtar's minimal action set, Discrete(" +
                                                  std::to_string(actions.size()) + ")"
                                            : "; all six actions");
