@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Xplore: a plugin platform for exploration research in deep RL.
 cmake_minimum_required(VERSION 3.25)
 project(xplore VERSION 0.1.0 DESCRIPTION "Exploration research platform for deep RL" LANGUAGES CXX)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The kernel: plugin loader, manifests, trainer loop and the `xplore` command.
 add_library(xplore_kernel STATIC
   src/check.cc

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The installed CMake package: find_package(xplore) gives xplore::sdk, xplore::conformance,
 # xplore::xplore, xplore_add_plugin() and xplore_add_conformance_tests().
 include(CMakePackageConfigHelpers)

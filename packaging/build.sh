@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Installs what is missing (packaging/setup.sh), makes the Python environment .venv
 # (packaging/python_env.sh), then configures and builds into build/, and makes the build's
 # Python package importable from .venv (`.venv/bin/python -c 'import xplore'`).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Read by cpack (CPACK_PROJECT_CONFIG_FILE) before it builds the packages.
 if(CPACK_GENERATOR STREQUAL "DEB")
   # each package's description starts with its own summary line

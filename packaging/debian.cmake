@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Debian packages of a build: `cpack -G DEB` in the build folder writes two packages,
 # installed under /usr:
 #   xplore      the xplore command, the first-party plugins (lib/xplore/plugins) with the

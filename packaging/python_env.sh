@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Makes the virtual environment the Python package lives in (.venv, or XPLORE_VENV) from
 # Debian's /usr/bin/python3, installs packaging/python-requirements.txt into it from PyPI,
 # and prints its python. Safe to run again: it installs only when the requirements file

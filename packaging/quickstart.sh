@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # The README's main job: set up, build, and run experiments/quickstart.toml (a sweep:
 # QXplore and epsilon-greedy, three seeds each, side by side; runs already done are kept
 # and reported again - delete experiments/runs/quickstart to start over).

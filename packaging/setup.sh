@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Installs every Debian 12 package that building Xplore and running its tests needs.
 # Safe to run again: apt-get skips what is already there. Needs root (or sudo).
 set -euo pipefail

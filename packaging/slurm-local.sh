@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # A single-node Slurm on this machine, for tests and for trying `xplore sweep --backend
 # slurm` without a cluster: installs munge, slurmctld, slurmd and the client commands
 # (Debian 12 packages), writes a minimal slurm.conf (this host as controller and as the

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Run by `cmake --install` (through install(CODE) in packaging/debian.cmake) for one
 # package's component: runs the install rules of some build folders, which name no
 # component of their own, into a staging folder of the build tree, and installs from

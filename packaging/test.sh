@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # The README's test command: set up, build, and run the whole test suite with CTest (the
 # libFuzzer targets among it, for XPLORE_FUZZ_SECONDS each); then build the unit tests again
 # under AddressSanitizer and UndefinedBehaviorSanitizer, in build-asan/, and run them there;

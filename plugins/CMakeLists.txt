@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # First-party plugins; each folder is one .so built with xplore_add_plugin().
 # XPLORE_EXCLUDE_PLUGINS (a list of folder names, e.g. "mujoco;bullet") leaves some out.
 set(XPLORE_EXCLUDE_PLUGINS "" CACHE STRING "plugin folders not to build")

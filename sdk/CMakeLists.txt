@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # libxplore_sdk (interfaces, spaces, layers, replay, archives) and the conformance suites.
 add_library(xplore_sdk SHARED
   src/action_noise.cc

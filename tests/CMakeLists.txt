@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The test suite: unit tests, loader fixtures, conformance, CLI and learning checks.
 include(GoogleTest)
 

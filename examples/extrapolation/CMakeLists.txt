@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The QXplore paper's extrapolation figure, on the SDK's layers. Builds in the Xplore tree
 # (top-level CMakeLists.txt adds this folder) or on its own against an installed SDK:
 #   cmake -S examples/extrapolation -B /tmp/extrap -DCMAKE_PREFIX_PATH=/path/to/xplore/prefix

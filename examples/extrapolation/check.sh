@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # The extrapolation example's test: two seeds into a scratch folder, then checks on what
 # it wrote. Every seed must reach MSE < 1e-7 within the step cap (the program exits 1
 # otherwise), response.csv must be 401 rows of x and one column per seed over [-2, 2],

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The QXplore paper's extrapolation figure (Fig. "0pred", section "State Novelty from
 // Neural Network Function Approximation Error"): ReLU MLPs trained to output 0 on 1-D
 // inputs from [-0.75, -0.25] U [0.25, 0.75] until the training MSE is below 1e-7, then

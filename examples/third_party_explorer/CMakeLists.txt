@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # A third-party explorer built outside the Xplore tree, against an installed SDK:
 #   cmake -S . -B build -DCMAKE_PREFIX_PATH=/path/to/xplore/prefix && cmake --build build
 cmake_minimum_required(VERSION 3.25)

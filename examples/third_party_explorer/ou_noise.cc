@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // An example third-party explorer: the learner's greedy action plus Ornstein-Uhlenbeck
 // noise (temporally correlated, as DDPG used), one actor, uniform replay.
 #include <algorithm>

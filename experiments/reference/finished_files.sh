@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Lists the files of a study's finished runs that are committed (each run's metrics.csv,
 # manifest.resolved.toml, plugins.txt and log.txt, its sweep log and status file), so a
 # session can commit the runs that finished and leave the running ones:

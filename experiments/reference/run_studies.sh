@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Runs reference studies one after another, one run at a time at one thread, at the
 # lowest CPU priority (so the machine stays usable beside them). Submitting a study again
 # skips its finished runs and resumes interrupted ones from their newest checkpoints, so

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Writes build_info.cc (the commit the build came from) at build time, touching it only
 # when its text changes, so an unchanged tree rebuilds nothing. Run by the kernel's
 # xplore_build_info target: cmake -DSOURCE_DIR=... -DOUTPUT=... -P write_build_info.cmake

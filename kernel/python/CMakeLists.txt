@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The Python package `xplore`: the nanobind module _core (the kernel's env side) and the
 # package's Python files. The build tree holds it as an installed wheel does, in
 # <build>/python/xplore/ with lib/ and bin/ beside _core (links to the build's own), so the

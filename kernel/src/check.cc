@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Registers conformance cases for loaded components and runs GoogleTest over them.
 #include "check.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // `xplore check`: the SDK's conformance suites over loaded components, as a report.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Factory calls with error mapping.
 #include "components.h"
 

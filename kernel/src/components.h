@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Making components through their plugin's factory: parameters validated, the library
 // held alive by every object, and plugin exceptions turned into errors that name them.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // DEFLATE with the fixed Huffman table: LZ77 matches found through a hash chain over a
 // 32 KiB window (greedy, chains cut at 32 links), then literal/length and distance codes.
 #include "deflate.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // A small DEFLATE encoder (RFC 1951, fixed Huffman codes, greedy LZ77) and the zlib
 // wrapper (RFC 1950) that PNG needs; written so Xplore writes images with no library.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Assembling an experiment from a validated manifest.
 #include "experiment.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // An experiment assembled from a manifest: settings, components, env instances and
 // replay streams, all made and checked before a run folder exists.
 #pragma once

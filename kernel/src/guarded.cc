@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Guards around learners and explorers: exceptions named, outputs and batches checked.
 // Nothing here allocates unless a fault is being reported.
 #include "guarded.h"

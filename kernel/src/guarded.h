@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The kernel's side of every call into a learner or an explorer: an exception becomes a
 // ComponentError naming the plugin, its file, the component, the call and the step; a
 // non-finite action, TD error or reported loss is stopped as the fault of the component

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // PNG: signature, IHDR, one IDAT of the zlib stream, IEND, each chunk with its CRC-32.
 // GIF: logical screen, global colour table, NETSCAPE2.0 loop, then per frame a graphic
 // control extension and an LZW-coded image (variable code size 9..12, clear on a full table).

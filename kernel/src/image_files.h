@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Writing RGB frames as PNG images and animated GIFs, with no image library.
 #pragma once
 

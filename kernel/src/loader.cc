@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Plugin loading with Boost.DLL: handshake first, then the component table.
 #include "loader.h"
 

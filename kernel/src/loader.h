@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Finds plugin .so files, checks their handshake and registers their components.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The `xplore` command: run, plugins, check.
 #include <cmath>
 #include <cstdio>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Manifest loading (toml++), includes, overrides and schema validation.
 #include "manifest.h"
 

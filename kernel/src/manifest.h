@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Experiment manifests: TOML files with includes and --set overrides, validated against
 // the schemas of the kernel and of the components they name.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Aggregation over seeds, gnuplot figures and milestone tables.
 #include "plot.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // `xplore plot` and `xplore table`: curves over seeds (mean and +/- 1 std, Gaussian
 // smoothed), drawn by gnuplot, and the paper's milestone table.
 #pragma once

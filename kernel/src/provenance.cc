@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The build and machine facts of provenance.h, read from the compiler's macros,
 // /proc/cpuinfo and uname.
 #include "provenance.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Where a run came from: the build (commit, flags, matrix kernel) and the machine (CPU,
 // cores, host), written at the head of every session of a run's log.txt and printed by
 // `xplore version`, so a result can be traced to the code and the hardware that made it.

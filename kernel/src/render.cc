@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Rendering a run's policy: restore from a checkpoint, play evaluation episodes, draw
 // every n-th step into a VideoWriter.
 #include "render.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // `xplore render`: a trained policy's evaluation episodes drawn by the env, offscreen,
 // into a video file.
 #pragma once

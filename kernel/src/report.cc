@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The study report: curves and numbers from plot.h, settings from the resolved
 // manifests, provenance from each run's log.txt and plugins.txt.
 #include "report.h"

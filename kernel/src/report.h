@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // `xplore report`: a study's REPORT.md made from its run folders alone - the figure and
 // its CSV, per-method final and best results with their spread over seeds, the
 // milestone table, the settings, and the provenance (commit, plugin hashes, machine,

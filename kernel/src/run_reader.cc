@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Run folders read back for plots and tables.
 #include "run_reader.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Reading finished runs back: which task and method a run folder holds, and its metrics.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Run folders: atomic file writes, metrics rows and the log.
 #include "run_store.h"
 

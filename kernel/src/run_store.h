@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // A run folder on disk: resolved manifest, metrics.csv and the log.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // SHA-256: 64-byte blocks, the message padded with a 1 bit, zeros and its bit length.
 #include "sha256.h"
 

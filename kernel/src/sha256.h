@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // SHA-256 (FIPS 180-4), for recording exactly which plugin files a run loaded.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Quoting a word for /bin/sh, for the commands the kernel hands to a shell (ffmpeg, sbatch).
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // posix_spawnp with pipes: no shell between the kernel and its helper programs.
 #include "subprocess.h"
 

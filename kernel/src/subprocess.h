@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Running the helper programs the kernel uses (gnuplot, ffmpeg, sbatch) without a shell:
 // the program and every argument go to posix_spawnp as they are, so no path, label or
 // title a user typed is ever read by /bin/sh.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Did-you-mean suggestions: the nearest candidate by edit distance.
 #include "suggest.h"
 

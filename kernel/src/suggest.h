@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Did-you-mean suggestions for unknown keys and ids.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Reading sweep files into runs, and the status files that say where each run stands.
 #include "sweep.h"
 

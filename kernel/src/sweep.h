@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Sweeps: one TOML file names a base manifest, named variants, a grid over manifest keys
 // and seeds; every combination is one run with its own folder, log and status.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The local process pool (fork, exec, waitpid), the Slurm array script, and the sweep table.
 #include "sweep_runner.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Carrying out a sweep: a pool of local processes, or one Slurm job array; and the
 // table of where its runs stand and what they reached.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // TFRecord framing, CRC32C and hand-encoded Event protobufs.
 #include "tensorboard.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // TensorBoard scalar event files, written (and read back) without TensorFlow: TFRecord
 // framing with masked CRC32C, and the few protobuf fields of Event and Summary by hand.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The trainer loop as DESIGN.md draws it, with exact checkpoints.
 #include "trainer.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The trainer loop: actors gather, the explorer mixes and shapes, the learner trains,
 // evaluation runs on separate envs and writes one metrics row each time; checkpoints
 // hold everything needed to continue exactly.

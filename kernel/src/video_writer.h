@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Writes rendered frames to a video file chosen by its extension: .mp4 (H.264 through an
 // ffmpeg process), .gif (our encoder) or .png (a strip of evenly spaced frames).
 #pragma once

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # CMake helpers for plugin authors; used by the main build and shipped with the SDK.
 #
 #   xplore_add_plugin(my_explorer SOURCES my_explorer.cc [LIBRARIES ...])

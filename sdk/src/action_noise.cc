@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Behaviour noise over a learner's greedy action: Gaussian or uniform for Box actions,
 // linearly decaying epsilon-greedy for Discrete ones.
 #include "xplore/action_noise.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Checkpoint archives: a typed key-value table with a CRC-32 over the whole file.
 #include "xplore/archive.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Batch buffers: sized once and reused.
 #include "xplore/batch.h"
 

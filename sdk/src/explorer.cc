@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Shared explorer helpers.
 #include "xplore/explorer.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Parameter schemas, values with their manifest source, and schema application.
 #include "xplore/params.h"
 

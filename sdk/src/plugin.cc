@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Component registration inside a plugin.
 #include "xplore/plugin.h"
 

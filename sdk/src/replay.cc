@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Replay streams: a preallocated ring of transitions with uniform sampling.
 #include "xplore/replay.h"
 

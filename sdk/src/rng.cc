@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Counter-based random streams (SplitMix64 finaliser over key + counter).
 #include "xplore/rng.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Box and Discrete spaces: construction, membership and description.
 #include "xplore/space.h"
 

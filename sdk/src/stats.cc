@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Running mean and variance per dimension, merged batch by batch (Chan et al.) in double.
 #include "xplore/stats.h"
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Google Benchmark programs: one executable per *_bench.cc. CTest never times them; one
 # test below only runs nn_bench's workloads briefly, for the sanitizers.
 find_package(benchmark QUIET)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Env steps per second of the Bullet cheetah against the MuJoCo cheetah, both loaded as
 // plugin .so files and called through the Env interface with the same actions.
 //

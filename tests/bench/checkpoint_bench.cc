@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Checkpoint cost for a full 1M-transition replay stream of HalfCheetah's sizes
 // (obs 17, action 6): archive, serialise, and the atomic write (fsync included).
 #include <benchmark/benchmark.h>

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # This build's nn_bench beside another build's (an older commit, a -march=native build),
 # run in turn in one script so both see the same machine state: ROUNDS rounds of the
 # network workloads at 1 and 2 threads, medians of 3 repetitions, this build under every

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Xplore's network workloads (build/bin/nn_bench, Google Benchmark) against the same
 # workloads written the natural way in PyTorch (tests/bench/peer/torch_peer.py), at 1 and
 # 2 threads, side by side. A manual measurement, not run by CI; needs python3-torch and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // FLOP/s of the SDK's convolution on MinAtar's shapes (Young and Tian 2019): a batch of 32
 // images of 10x10x4 through conv 16 3x3 stride 1, alone and inside the whole MinAtar
 // Q-network (conv -> ReLU -> dense 128 -> ReLU -> dense 6).

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Runs every nn_bench workload once or twice (a minimal time) at 1, 2 and 3 threads under
 # every instruction set this CPU supports, so a sanitizer build sees every kernel, every
 # thread count and every path through the pool. Fails if any run fails or a workload is

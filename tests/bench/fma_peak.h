@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The single-core FMA peak of this machine, measured, for benchmarks that report FLOP/s
 // and the fraction of the peak they reach. Header-only; include it from any *_bench.cc.
 //

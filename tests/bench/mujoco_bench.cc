@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Env steps per second through the MuJoCo plugin (loaded as a .so, called through the Env
 // interface) against a raw mj_step loop on the same model with the same actions.
 //

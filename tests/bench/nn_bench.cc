@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The hot path of QXplore with TD3-CEM at the paper's sizes (HalfCheetah: 17 observations,
 // 6 actions, critics 23-256-256-1, batch 128, CEM 64 samples / 6 elites / 2 iterations),
 // from one network step up to one whole training iteration through the kernel and plugins.

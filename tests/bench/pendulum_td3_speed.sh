@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Steps per second of TD3 on Pendulum-v1 at RLtools' benchmark settings
 # (experiments/bench/pendulum_td3_rltools.toml: 10,000 steps, batch 100, 64-64 networks,
 # one thread, no evaluation), end to end through the kernel and the plugins, against the

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The Bullet cheetah tasks as drop-in replacements: every cheetah experiment manifest runs
 # with its env id switched to bullet/ (the ci/ variants as they are, the long ones cut short).
 if(TARGET bullet AND TARGET td3_cem AND TARGET epsilon_greedy)

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Every cheetah experiment manifest (experiments/mujoco/*cheetah*.toml, *local_max*.toml and
 # their ci/ variants) runs with its env id switched from mujoco/ to bullet/: the ci/ variants
 # as they are, the long ones cut to a few dozen steps. Every run must finish and write an

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Sim-to-sim transfer: trains TD3-CEM on mujoco/HalfCheetah-v2 briefly (the ci/ manifest at
 # 30k steps, checkpointed), then plays the trainer's evaluation episodes with the final
 # policy in both engines (`xplore render --set env.id=...`) and prints the Bullet return

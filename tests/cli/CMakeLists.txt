@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # End-to-end tests of the `xplore` command: manifests, errors, runs, listings, checks.
 add_executable(cli_test cli_test.cc report_test.cc)
 target_link_libraries(cli_test PRIVATE GTest::gtest GTest::gtest_main)

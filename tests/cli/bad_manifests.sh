@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # The bad-manifest corpus (tests/cli/bad_manifests/): `xplore run` on every case must exit
 # with status 2, print exactly one `error:` line holding every `# expect:` fragment of the
 # case (the first names file:line:column wherever the error has a position), and leave no

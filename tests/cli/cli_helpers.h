@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // What the end-to-end tests of the xplore command share: running the real binary in a
 // shell, the test data folder, reading files, and a fixture with its own output folder.
 #pragma once

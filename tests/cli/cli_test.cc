@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // End-to-end tests of the xplore command through a real process and real files.
 #include <algorithm>
 #include <cmath>

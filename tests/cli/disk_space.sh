@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # A run whose checkpoints cannot fit on the output disk is refused at start, with the
 # key, the space needed and the space free, and leaves no run folder. The small disk is
 # a 1 MiB tmpfs in a private mount namespace (needs root); elsewhere the test is skipped.

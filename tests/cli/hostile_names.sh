@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # No name a user or a run folder supplies reaches a shell or a gnuplot command (issue 17):
 # figures, data, videos and run labels named with quotes, spaces, $(...), ; and newlines
 # are written under exactly those names, and none of the commands hidden in them runs.

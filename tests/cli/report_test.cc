@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // `xplore report` end to end: real runs of two methods (one with a second policy) over
 // two seeds, reported; the numbers in REPORT.md are checked against the runs' own
 // metrics.csv, and the hand-written notes.md is carried into it.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Every short CI variant of an experiment manifest (experiments/**/ci/*.toml) runs end to
 # end, so the long paper manifests beside them cannot rot.
 file(GLOB_RECURSE ci_manifests CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/experiments/*/ci/*.toml)

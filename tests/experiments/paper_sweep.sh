@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # A paper sweep at a tiny budget, so its file cannot rot: the real sweep file (its
 # variants, axes and settings) with one seed and every run cut to a few dozen steps; every
 # run must finish, and the sweep folder must plot. Extra arguments shrink the learner.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # The RLtools-settings TD3 manifest (experiments/bench/pendulum_td3_rltools.toml, the speed
 # check of issue 6) runs end to end, and what it writes is sane; no timing is asserted
 # (tests/bench/pendulum_td3_speed.sh measures the speed):

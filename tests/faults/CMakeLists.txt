@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Plugin faults: a test plugin injects them into a real run; the kernel must name them,
 # keep the last checkpoint resumable, and honour trainer.on_nan.
 set(fault_dir ${CMAKE_BINARY_DIR}/tests/fault_plugins)

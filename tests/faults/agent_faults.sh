@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Faults of learners and explorers, injected by a test plugin (faulty_agents.cc): an
 # exception from act, update, td_error, make_batch, observe and save, a non-finite action,
 # TD error, batch reward and loss, a factory that hangs. Each run must stop with exit 1

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # The conformance suites fail what they should (issue 17, item 6): `xplore check` on the
 # fault plugins passes their env, learner and explorer as they are, and fails each with a
 # fault that only a conformance suite can see, naming the test that caught it:

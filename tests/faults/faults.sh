@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Plugin faults injected by a test plugin (faulty_env.cc): step throws, a NaN observation,
 # an infinite reward, an observation that changes size, a factory that hangs. Each run
 # must stop with an error naming plugin, component and step, keep its log and its last

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // A test plugin with a learner and an explorer that each inject one fault on purpose, at
 // a chosen step, so the kernel's attribution can be checked: an exception from any call,
 // a non-finite action, TD error, batch reward or loss, a factory that hangs; and two

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // A test plugin that injects one fault into an otherwise simple env (a point pushed along
 // a line, truncated after 50 steps), in the actor0 instance only, at a chosen step: step
 // throws, a NaN observation, an infinite reward, an observation that changes size, or a

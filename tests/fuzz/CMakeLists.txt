@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # libFuzzer targets (issue 9): the manifest loader (fuzz_manifest) and the checkpoint reader
 # (fuzz_archive). They are built with clang and -fsanitize=fuzzer,address,undefined, so not
 # in this (g++) build: project/ is a small CMake project of its own, configured and built as

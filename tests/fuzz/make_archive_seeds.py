@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """Writes the hand-made seeds of the checkpoint fuzzer into corpus/archive/: small archives
 in the format of sdk/src/archive.cc (magic "XPLOREA1", u64 entry count, per entry u32 key
 length, key, u8 type, u64 byte length, bytes; then the CRC-32 of everything before it;

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # One fuzz target for a bounded time, after replaying every regression input it has.
 #   run_fuzzer.sh FUZZER FUZZ_SOURCE_DIR TARGET WORK_DIR SECONDS
 # FUZZ_SOURCE_DIR/regressions/TARGET/ holds the inputs of crashes found and fixed (each must

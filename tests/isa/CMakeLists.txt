@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The same numbers on every instruction set, thread count and build (issue 18): short runs
 # of TD3-CEM, QXplore and DDQN under XPLORE_ISA=avx512 (where the CPU has it) and avx2 at
 # 1, 2 and 3 threads, bit for bit, and the baseline path against itself. A build configured

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # The same numbers everywhere (issue 18): runs one manifest on every instruction set this
 # CPU supports among avx512 and avx2 (XPLORE_ISA), at 1, 2 and 3 threads, and checks that
 # every run's metrics.csv equals the first one's (wall-clock columns aside). The baseline

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Tests of kernel internals, linked against the kernel library.
 add_executable(kernel_test tensorboard_test.cc image_files_test.cc)
 target_link_libraries(kernel_test PRIVATE xplore_kernel GTest::gtest GTest::gtest_main)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The PNG, GIF and DEFLATE encoders, checked against an independent decoder (ffmpeg)
 // pixel for pixel, and the video writer's formats and errors.
 #include <gtest/gtest.h>

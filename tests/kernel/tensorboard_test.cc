@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // TensorBoard event files: CRC32C, record framing, the reader, and a real run's scalars.
 #include <gtest/gtest.h>
 #include <sys/wait.h>

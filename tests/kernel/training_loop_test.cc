@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The kernel's Trainer, over experiments built by the kernel from real manifests with the
 // plugins of this build: once warm its loop allocates nothing, counted over 300
 // iterations of what it does every step (the explorer acts, the env steps, the transition

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Learning checks: fixed seeds and budgets, asserting the outcome.
 set(expect ${CMAKE_CURRENT_SOURCE_DIR}/expect_eval.sh)
 

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Runs a manifest with the given overrides and asserts on its evaluations:
 #   expect_eval.sh XPLORE MANIFEST WORK_DIR COLUMN MIN [--best] [--set k=v ...]
 #   expect_eval.sh --read METRICS_CSV COLUMN MIN [--best]     (check a finished run only)

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # The learning checks' judge, tried on broken inputs first: expect_eval.sh must refuse
 # (exit 2) a missing or empty metrics.csv, a header without data, a missing column and an
 # empty or non-numeric cell; fail (exit 1) a value under the bar; and pass only a real one.

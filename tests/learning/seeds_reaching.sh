@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Learning check over seeds: runs a manifest once per seed and counts the seeds whose
 # final evaluation of the learner's greedy policy reaches the goal:
 #   seeds_reaching.sh XPLORE MANIFEST WORK_DIR SEEDS MIN_SUCCESS AT_LEAST AT_MOST [--set k=v ...]

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Loader tests over deliberately broken plugin fixtures.
 set(fixture_dir ${CMAKE_BINARY_DIR}/tests/fixture_plugins)
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Loader tests: broken plugins are refused with precise reasons and the kernel goes on.
 #include <gtest/gtest.h>
 

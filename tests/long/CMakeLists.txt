@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Long runs hold steady (issue 17): the short CI form of the million-step run of
 # experiments/reference/long_run, checking its resident memory stays within 2% after warm-up.
 add_test(NAME long.resident_memory_holds_steady

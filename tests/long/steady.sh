@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Does a run hold steady? Runs (or reads) a run and turns its log.txt and metrics.csv into
 # steady.csv: per evaluation the resident memory, the iterations per second since the
 # previous evaluation, and the time of the checkpoint written there. Fails when the

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The Debian packages (`cpack -G DEB`, packaging/debian.cmake): built from this build,
 # inspected, unpacked into an empty root and checked there, with a third-party plugin
 # built against the packaged SDK.

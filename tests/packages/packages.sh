@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # The Debian packages of this build (`cpack -G DEB`, packaging/debian.cmake): their names,
 # fields and dependencies, and that apt-get resolves them (simulated); what each holds
 # (and that no file is in both); then, unpacked into an empty root (dpkg-deb -x: this

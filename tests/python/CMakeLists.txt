@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The Python package against the real Gymnasium (issue 19): one CTest test per pytest file,
 # on the build tree's package (<build>/python), with the Python it was built for.
 get_property(python GLOBAL PROPERTY XPLORE_PYTHON)

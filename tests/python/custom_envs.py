@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Gymnasium envs defined outside any registry, for gymnasium/Env-v0's entry_point: a
 1-D walk to a goal that can be told to raise at a given step, and one with a Dict
 observation."""

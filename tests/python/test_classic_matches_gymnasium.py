@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """classic/ against Gymnasium's own classic-control envs: from the same state and the
 same actions, the same observations, rewards and ends. MountainCarContinuous matches bit
 for bit (its state is float32, as Gymnasium's is after the first step, under NumPy 2's

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Every first-party env through xplore.make is a gymnasium.Env that Gymnasium's own
 check_env passes, and gymnasium.make reaches it (wrappers included) by its xplore/ id."""
 import gymnasium

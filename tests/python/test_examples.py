@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The Python page's examples (kernel/python/examples) run as the page says; the
 Stable-Baselines3 one where Stable-Baselines3 is installed (it needs PyTorch, which the
 test environment leaves out)."""

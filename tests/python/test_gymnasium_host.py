@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """gymnasium/Env-v0: any Gymnasium env as an Xplore env, by id or entry point, in this
 process (xplore.make) and in the command line's embedded interpreter (xplore check, run)."""
 import os

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """minatar/ against the minatar package, step for step, fed the same random draws.
 
 MinAtar draws from a numpy RandomState; Xplore's games draw from xplore::Rng. The

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """xplore.run and xplore.sweep drive the command line's kernel; xplore.load_runs reads
 what they wrote back as one DataFrame, every metric and manifest value in it."""
 import shutil

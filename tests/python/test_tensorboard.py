@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """TensorBoard's own reader (EventAccumulator) reads a run's event files and finds what
 metrics.csv holds: every column with a value, at its step, to float32."""
 from pathlib import Path

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # `xplore render`: offscreen MuJoCo frames to mp4, gif and png, checked with ffprobe.
 if(TARGET mujoco)
   add_test(NAME render.halfcheetah_mp4_gif_png

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # `xplore render` end to end on a headless machine: a short HalfCheetah run, then its
 # final policy drawn offscreen (EGL) to .mp4, .gif and a .png strip. ffprobe (an
 # independent decoder) checks each file's frames and size; the rendered episode's return

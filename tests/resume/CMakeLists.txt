@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Exact resume: SIGKILL at a random moment, `xplore resume`, identical metrics.
 add_test(NAME resume.sigkill_then_resume_matches
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/kill_resume.sh $<TARGET_FILE:xplore>

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Damaged checkpoints (issue 9): a run's newest checkpoint cut short, emptied, or with one
 # byte flipped. `xplore resume` must name the bad file and why, fall back to the previous
 # checkpoint and finish with metrics identical to an uninterrupted run's. With every

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Kills a run with SIGKILL at a random moment after its first checkpoint, resumes it, and
 # checks that the resume restored a checkpoint (a resume from step 0 restores nothing, so
 # it fails the test) and that its metrics.csv equals an uninterrupted run's (wall-clock

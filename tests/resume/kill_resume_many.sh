@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Kills a run with SIGKILL several times at random moments, resuming it after each kill
 # with the thread count alternating between 1 and 2, and checks that the finished run's
 # metrics.csv equals an uninterrupted 1-thread run's (wall-clock columns aside): exact

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # `xplore sweep --backend slurm` through a single-node Slurm on this machine, started by
 # packaging/slurm-local.sh (needs root; skipped, with the reason, where Slurm cannot run:
 # no root, no cgroup filesystem; daemons that fail with its configuration fail the test).

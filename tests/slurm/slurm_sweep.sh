@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # `xplore sweep --backend slurm` through a real Slurm, end to end: packaging/slurm-local.sh
 # starts a single-node Slurm on this machine (munge, slurmctld, slurmd); a 2 variants x 2
 # seeds sweep goes in as one job array (held at first: submitting again while its tasks

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Counts heap allocations in a test program, for "no allocation once warm" checks.
 //
 // Include from exactly one file of a test executable. On glibc the executable's malloc

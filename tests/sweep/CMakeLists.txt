@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # `xplore sweep` on this machine: variants x grid x seeds, failures, resubmission, SIGKILL
 # and resume, status and plot.
 add_test(NAME sweep.local_pool_end_to_end

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # `xplore sweep` on this machine, end to end: every combination runs in its own folder;
 # failed runs keep their logs; `sweep status` counts states; submitting again skips done
 # runs; a sweep killed with SIGKILL leaves an interrupted run that the next submission

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Learning check over a sweep: runs every run of a sweep file (into WORK_DIR), then checks
 # how many seeds of each named variant reached the goal, as `xplore sweep status` counts
 # them (eval_success >= 0.5 in any evaluation; the table also says how many at the end):

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Checks of the Bullet cheetah tasks: the figures (against MuJoCo's model where the MuJoCo
 // plugin is built), zero action, a scripted gait, the sparse rewards at their thresholds,
 // determinism, a saved state resuming bit for bit, and cross-engine agreement with the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Unit tests of the classic envs' physics, rewards, episode protocol and registration.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Unit tests of the ddqn-v1 learner: registration, the dueling network and its gradient,
 // double-DQN targets and TD errors, target copies, learning on toy problems, checkpoints,
 // determinism, rejection of Box actions and allocation-free updates; and the conv trunk on

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Unit tests of the dora-v1 explorer: E starts near 1 and falls where visited, the bonus
 // formula and shaping, SARSA pairing and targets, save/load, noise and registration.
 #include <gtest/gtest.h>

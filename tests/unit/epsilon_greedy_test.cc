@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Unit tests of epsilon_greedy-v1: the decay schedule, the noise, sampling, save/load, registration.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Unit tests of the MinAtar games: scripted rule checks per game, seeding, sticky actions,
 // save/load, rendering, registration, and the return of a uniformly random policy.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Physics checks of the cheetah tasks: the model's figures, zero action, a scripted gait,
 // the sparse rewards switching exactly at their thresholds, VIME's timing (frame skip 1,
 // the centre of mass observed and rewarded), and a saved state resuming bit for bit.

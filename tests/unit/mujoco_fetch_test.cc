@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Physics checks of the Fetch tasks: scripted policies succeed, random ones mostly fail,
 // the goal layout and compute_reward agree with step, the gripper obeys the mocap, and a
 // saved state resumes bit for bit.

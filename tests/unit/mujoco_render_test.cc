@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Offscreen rendering of the MuJoCo tasks (EGL, no display): a frame shows the scene, is
 // the same for the same state in any instance, follows the cheetah, and marks a Fetch goal.
 #include <gtest/gtest.h>

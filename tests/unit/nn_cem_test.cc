@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // CEM: finds the top of concave quadratics, gets better with iterations, is deterministic
 // for a seed, and answers with the best candidate it scored.
 #include <gtest/gtest.h>

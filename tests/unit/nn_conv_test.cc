@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Conv2d: forward against a naive double-precision loop, backward against finite
 // differences (weights, bias, input), independence from buffer addresses, checkpoints, no
 // heap allocation once warm (or reserved), and a tiny conv net that learns with Adam.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The SDK's matrix-product path (sdk/src/nn/gemm.h) against a double-precision reference
 // over every transpose, edge shapes and k blocks, its epilogues, and its thread pool: every
 // part runs once, errors come back, and results are bit-identical at any thread count. The

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Mlp: forward against a double-precision reference, backward against finite differences,
 // grouped inference, a small regression fit, target updates, checkpoints, and no heap
 // allocation once the layers (and the optimisers, CEM and running stats) are warm.

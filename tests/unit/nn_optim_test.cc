@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Adam and RMSProp: the first two steps against values worked out by hand (in double,
 // PyTorch's formulas), and checkpoints that continue exactly.
 #include <gtest/gtest.h>

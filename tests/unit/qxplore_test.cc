@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Unit tests of qxplore-v1: actors, batch mixing, r_x, Qx's training, the ablations,
 // save/load, allocation and registration, over fake learners (no concrete learner type).
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Unit tests of the SDK's RND module (xplore/bonus/rnd.h) and the rnd-v1 explorer: novelty
 // falls where the predictor trained, clipping, the intrinsic-return scale, shaping,
 // save/load, noise and registration.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Rng: a seed gives one stream, names and indices give independent ones, the state is the
 // whole story, and draws peeked ahead are the draws that come.
 #include <gtest/gtest.h>

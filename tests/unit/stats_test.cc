@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // RunningMeanStd: batch merges against a two-pass mean and variance, normalisation, checkpoints.
 #include "xplore/stats.h"
 

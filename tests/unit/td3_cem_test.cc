@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Unit tests of the td3_cem-v1 learner: registration, checkpoints, TD errors, learning on
 // toy problems, rejection of discrete actions, determinism and allocation-free updates.
 #include <gtest/gtest.h>

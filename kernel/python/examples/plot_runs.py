@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Every run under a folder into pandas, and a figure of evaluation return over env steps:
 the mean over seeds per method and task, with +/- 1 std."""
 import sys

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """QXplore trains on Gymnasium's Pendulum-v1 from a manifest; its runs come back as pandas.
    python qxplore_on_gymnasium.py [OUTPUT_DIR] [STEPS]"""
 import sys

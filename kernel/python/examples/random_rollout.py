@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """An Xplore env as a Gymnasium env: a random policy's episode on the MuJoCo sparse cheetah."""
 import gymnasium
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Stable-Baselines3's TD3 trains on an Xplore env (pip install stable-baselines3)."""
 import sys
 

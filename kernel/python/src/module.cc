@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // xplore._core: the kernel's env side for Python. Loads the plugins, makes any env
 // plugin's env with parameters checked against its schema, and steps it writing the
 // observation straight into a NumPy array the caller made (no copy per step). Every

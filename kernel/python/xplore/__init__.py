@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Xplore from Python.
 
 Every Xplore env plugin, first- or third-party, is a ``gymnasium.Env`` (``xplore.make``,

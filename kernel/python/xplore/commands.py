@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Manifests and sweeps from Python, on the same kernel as the command line.
 
 ``run`` and ``sweep`` start the package's own ``xplore`` program (``bin/xplore`` beside the

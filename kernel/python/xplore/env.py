@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """An Xplore env plugin's env as a gymnasium.Env.
 
 The plugin steps in C++ and writes each observation straight into a new NumPy array (one

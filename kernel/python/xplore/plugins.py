@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Where the package's plugins and command line are, and loading the plugins once."""
 import os
 import warnings

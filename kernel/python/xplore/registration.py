@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Registers every Xplore env with Gymnasium as ``xplore/<plugin>-<Name>-vN``.
 
 Gymnasium's ids allow one namespace, so the Xplore id ``mujoco/SparseHalfCheetah-v1``

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Every run under a folder as one pandas DataFrame.
 
 A run folder is one that holds a ``metrics.csv`` (``<output>/<name>/seed<N>``). Each row of

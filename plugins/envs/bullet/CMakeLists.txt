@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The Bullet envs plugin: the cheetah tasks on Bullet 3.24 (Debian's libbullet-dev), in
 # double precision (Debian ships the *-float64 libraries beside the float ones).
 # packaging/setup.sh installs it; to build without this plugin, pass

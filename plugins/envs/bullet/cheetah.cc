@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The cheetah on Bullet: a fixed-base btMultiBody whose first two links are massless
 // prismatic joints (rootx, rootz) and whose third, a revolute joint about y (rooty),
 // carries the torso; the six legs hang from it. Springs and dampers are joint torques

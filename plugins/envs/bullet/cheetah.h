@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // bullet/HalfCheetah-v2, bullet/SparseHalfCheetah-v1 and bullet/LocalMaxEscape-v1: the
 // MuJoCo plugin's planar cheetah tasks (same spaces, rewards, parameters and episode
 // rules) on Bullet 3.24's btMultiBody, built from the same figures (cheetah_figures.h).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Mass properties of the cheetah's capsules: MuJoCo's capsule inertia (a cylinder and two
 // hemispheres), uniform density scaled to the total mass, parallel axes to each body's
 // centre of mass.

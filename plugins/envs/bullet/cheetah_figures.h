@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The planar cheetah's figures (Gym's v2 half_cheetah, REFERENCE.md section 4) and the
 // mass properties that follow from its capsules, with no physics engine in sight: the
 // Bullet model is built from these, and the tests compare them with MuJoCo's.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Registration of the Bullet cheetah tasks.
 #include <memory>
 

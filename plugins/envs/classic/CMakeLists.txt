@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The classic control envs plugin: Pendulum-v1, MountainCarContinuous-v0, CartPole-v1, DeepSea-v0.
 xplore_add_plugin(classic SOURCES
   plugin.cc

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // classic/CartPole-v1: Gym's cart-pole dynamics (explicit Euler), termination and start state.
 #include "cartpole.h"
 

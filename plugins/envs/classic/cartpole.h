@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // classic/CartPole-v1: balance a pole on a cart by pushing it left or right (Gym's task).
 #pragma once
 

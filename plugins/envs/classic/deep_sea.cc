@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // classic/DeepSea-v0: bsuite's DeepSea (deterministic by default) with a seeded, fixed action mapping.
 #include "deep_sea.h"
 

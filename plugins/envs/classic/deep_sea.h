@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // classic/DeepSea-v0: bsuite's deep-exploration grid, where only always going right pays.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Shared pieces of the classic envs: the episode protocol guard and seeding helpers.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // classic/MountainCarContinuous-v0: Gym's car-on-a-hill dynamics, goal bonus and action cost.
 #include "mountain_car_continuous.h"
 

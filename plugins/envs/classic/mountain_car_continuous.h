@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // classic/MountainCarContinuous-v0: drive an underpowered car up a hill (Gym's task).
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // classic/Pendulum-v1: Gym's pendulum dynamics, reward and start distribution.
 #include "pendulum.h"
 

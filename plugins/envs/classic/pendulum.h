@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // classic/Pendulum-v1: swing a pendulum upright and hold it there (Gym's Pendulum-v1).
 #pragma once
 

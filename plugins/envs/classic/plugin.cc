@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Registration of the classic envs: Pendulum, MountainCarContinuous, CartPole and DeepSea.
 #include <memory>
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # gymnasium/Env-v0: the plugin (no Python in it) and its host library (all the Python),
 # which lands in gymnasium/ below the plugin folder, where the loader does not look.
 if(NOT XPLORE_PYTHON)

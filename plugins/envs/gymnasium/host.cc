@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The gymnasium plugin's host library: a Gymnasium env, made by gymnasium.make or by an
 // entry point, behind Xplore's Env. Every call into Python holds the GIL (taken with
 // PyGILState_Ensure, so any thread of the kernel may step it), and a Python exception

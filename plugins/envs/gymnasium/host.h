@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The seam between the gymnasium plugin and its host library: the plugin (no Python in
 // it) loads the host, which holds every use of Python's C API, only when an env is made,
 // after making Python's symbols available (plugin.cc says how).

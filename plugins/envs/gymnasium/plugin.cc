@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // gymnasium/Env-v0: any Gymnasium env as an Xplore env, named by its Gymnasium id or an
 // entry point. This library has no Python in it, so it loads anywhere; making an env loads
 // the host library (host.cc, beside it in gymnasium/) that holds the Python. The host is

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The MinAtar games plugin: Breakout, Freeway, Asterix, Seaquest and Space Invaders on a 10x10 grid.
 xplore_add_plugin(minatar SOURCES
   plugin.cc

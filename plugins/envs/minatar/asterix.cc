@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // minatar/Asterix-v0: MinAtar's Asterix rules (Young and Tian, 2019), written from the paper's description.
 #include "asterix.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // minatar/Asterix-v0: collect gold and dodge enemies that cross the screen in eight lanes.
 #pragma once
 

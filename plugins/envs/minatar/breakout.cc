@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // minatar/Breakout-v0: MinAtar's Breakout rules (Young and Tian, 2019), written from the paper's description.
 #include "breakout.h"
 

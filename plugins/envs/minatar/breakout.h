@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // minatar/Breakout-v0: bounce a ball off a paddle to break three rows of bricks.
 #pragma once
 

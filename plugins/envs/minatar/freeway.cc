@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // minatar/Freeway-v0: MinAtar's Freeway rules (Young and Tian, 2019), written from the paper's description.
 #include "freeway.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // minatar/Freeway-v0: walk a chicken up across eight lanes of traffic, as often as time allows.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // GameEnv: the Env protocol around a MinAtar game (sticky actions, episodes, drawing, state).
 #include "game_env.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Shared pieces of the MinAtar games: the 10x10 channel grid, the Game interface, and
 // GameEnv, which wraps a Game as an xplore Env (sticky actions, episodes, drawing, state).
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Registration of the MinAtar games: Breakout, Freeway, Asterix, Seaquest and Space Invaders.
 #include <memory>
 #include <span>

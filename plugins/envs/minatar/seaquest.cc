@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // minatar/Seaquest-v0: MinAtar's Seaquest rules (Young and Tian, 2019), written from the paper's description.
 #include "seaquest.h"
 

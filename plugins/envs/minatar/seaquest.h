@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // minatar/Seaquest-v0: a submarine shoots fish and enemy subs, rescues divers and surfaces for air.
 #pragma once
 

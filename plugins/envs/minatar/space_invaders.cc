@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // minatar/SpaceInvaders-v0: MinAtar's Space Invaders rules (Young and Tian, 2019), written from the paper's description.
 #include "space_invaders.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // minatar/SpaceInvaders-v0: a cannon shoots down a marching block of aliens that shoot back.
 #pragma once
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The MuJoCo envs plugin: the cheetah tasks and the Fetch tasks, on MuJoCo 2.2 (Debian's
 # libmujoco-dev, whose CMake package also needs OpenGL's dev files: libgl-dev,
 # libopengl-dev). packaging/setup.sh installs them; to build without this plugin, pass

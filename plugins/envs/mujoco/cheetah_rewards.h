@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The per-step rewards of the three cheetah tasks, as pure functions of the torso's x.
 #pragma once
 

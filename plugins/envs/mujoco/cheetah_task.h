@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The cheetah tasks apart from any physics engine: which task, and the parameters a
 // manifest sets for it, shared by the MuJoCo cheetah and the Bullet one (beside
 // cheetah_rewards.h, their rewards). Each engine adds its own model_dir parameter.

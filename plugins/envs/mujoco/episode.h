@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The episode protocol shared by the MuJoCo envs: step only inside an episode, action and
 // observation buffers of the right size, finite actions, truncation at the limit.
 #pragma once

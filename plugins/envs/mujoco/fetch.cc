@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The Fetch tasks: Gym's v1 action scaling, observation, goal sampling and sparse reward
 // on our gripper of primitives (models/fetch_*.xml).
 #include "fetch.h"

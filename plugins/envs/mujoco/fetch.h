@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // mujoco/FetchPush-v1, mujoco/FetchSlide-v1 and mujoco/FetchPickAndPlace-v1: Gym's v1
 // Fetch goal tasks on a gripper of primitives driven through a mocap weld.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The cheetah tasks: Gym's HalfCheetah-v2 step, reset noise and observation, and the sparse
 // rewards of VIME's SparseHalfCheetah and the QXplore paper's LocalMaxEscape, stepped in
 // Gym's timing or in VIME's (frame skip 1, the centre of mass observed and rewarded).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // mujoco/HalfCheetah-v2 and the sparse cheetah tasks: one planar cheetah (Gym's v2
 // figures) under three reward functions, each sparse task in two definitions: Gym's
 // timing (SparseHalfCheetah-v1, LocalMaxEscape-v1) and VIME's (the -v2 ids).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Locating the MJCF models: beside the plugin's own .so, or in a folder the manifest names.
 #include "model_files.h"
 

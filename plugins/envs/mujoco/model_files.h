@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Where the plugin's MJCF models are found at run time.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // An EGL context without a window: libEGL opened with dlopen, Mesa's surfaceless platform
 // tried first, then the first EGL device, then the default display.
 #include "offscreen_gl.h"

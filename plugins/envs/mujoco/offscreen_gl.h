@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // One process-wide OpenGL context for offscreen rendering, with no display: EGL on Mesa's
 // surfaceless platform (llvmpipe on a machine without a GPU), or an EGL device.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Registration of the MuJoCo envs: the cheetah tasks (the sparse ones in Gym's timing and
 // in VIME's) and the three Fetch tasks.
 #include <memory>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Euler angles of a rotation matrix in the convention of Gym's robotics rotations module.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Offscreen MuJoCo rendering: mjv scene update, mjr render into the offscreen buffer, pixels
 // read back and flipped to top-down rows.
 #include "scene_renderer.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Draws a MuJoCo model's current state into an RGB frame, offscreen, from a chosen camera,
 // with optional marker spheres (a Fetch goal).
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // A loaded MuJoCo model and its data: loading with MuJoCo's error text, name look-ups,
 // saving and restoring the physics state.
 #include "sim.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // A loaded MuJoCo model and its data, owned together, with name look-ups that fail loudly.
 #pragma once
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The dora-v1 explorer plugin.
 xplore_add_plugin(dora SOURCES
   plugin.cc

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // dora-v1: E-values learned SARSA-style with zero reward; the bonus counts visits as -ln E.
 #include "dora_explorer.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // dora-v1: one actor with the learner's noisy greedy action; learner batches get
 // r + beta / sqrt(-ln E(s, a) + 0.01), E the E-values of DORA (Fox et al., 2018).
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Registration of the dora-v1 explorer.
 #include <memory>
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The epsilon_greedy-v1 explorer plugin.
 xplore_add_plugin(epsilon_greedy SOURCES
   plugin.cc

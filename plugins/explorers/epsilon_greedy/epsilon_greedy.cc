@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // epsilon_greedy-v1: the shared ActionNoise over the learner's greedy action, one actor,
 // uniform replay.
 #include "epsilon_greedy.h"

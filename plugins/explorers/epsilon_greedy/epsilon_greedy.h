@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // epsilon_greedy-v1: one actor that perturbs the learner's greedy action.
 #pragma once
 

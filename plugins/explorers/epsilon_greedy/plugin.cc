@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Registration of the epsilon_greedy-v1 explorer.
 #include <memory>
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The qxplore-v1 explorer plugin.
 xplore_add_plugin(qxplore SOURCES
   plugin.cc

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Behaviour noise of one actor: the epsilon schedule, Gaussian perturbation and clipping.
 #include "action_noise.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Behaviour noise of one actor: Gaussian or uniform for Box actions, epsilon for Discrete.
 #pragma once
 

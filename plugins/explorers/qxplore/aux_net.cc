@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // AuxNet: forward, one MSE Adam step, soft target updates and checkpoints.
 #include "aux_net.h"
 

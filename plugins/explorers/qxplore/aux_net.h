@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // A small regression network with Adam and an optional soft target, for the ablations.
 #pragma once
 

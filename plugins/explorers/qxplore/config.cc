@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // qxplore-v1's parameter schema and its reading into a Config.
 #include "config.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // qxplore-v1's settings: the parameter schema and the Config read from validated values.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ActionEncoder and the [obs, action] packing of a batch.
 #include "encode.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Network inputs for the ablations' networks: observations and encoded actions.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // EpisodeStats: counting episodes and keeping the last returns in a fixed ring.
 #include "episode_stats.h"
 

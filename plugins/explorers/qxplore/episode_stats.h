@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Per-actor training episode counters: episodes, true ends (goals) and recent returns.
 #pragma once
 

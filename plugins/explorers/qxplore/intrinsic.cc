@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // make_intrinsic: the r_x source a Config asks for.
 #include "intrinsic.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Sources of the exploration reward r_x: the interface and the factory.
 #pragma once
 

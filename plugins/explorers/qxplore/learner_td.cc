@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // LearnerTdError: the learner's signed TD error, turned into r_x.
 #include "learner_td.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // r_x from the primary learner's TD error: |delta| (the paper) or -delta (ablation).
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sample_mixed: the split of a batch between two streams.
 #include "mixing.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Minibatches mixed from two replay streams by a fixed ratio (R_Q, R_Qx).
 #pragma once
 

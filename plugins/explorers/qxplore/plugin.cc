@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Registration of the qxplore-v1 explorer.
 #include <memory>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // qxplore-v1: acting, batch mixing, r_x, Qx's training, reports and checkpoints.
 #include "qxplore.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // qxplore-v1: two actors, Q and Qx; Qx maximises the primary learner's TD error.
 #pragma once
 

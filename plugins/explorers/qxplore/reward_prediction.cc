@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // RewardPredictionError: the predictor's error as r_x, and its regression step.
 #include "reward_prediction.h"
 

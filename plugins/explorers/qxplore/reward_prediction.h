@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // r_x from a 1-step reward predictor: |r - r_hat(s, a)| (the paper's ablation).
 #pragma once
 

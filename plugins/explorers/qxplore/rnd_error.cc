@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // RndError: RND's novelty of s' as r_x, and its predictor step.
 #include "rnd_error.h"
 

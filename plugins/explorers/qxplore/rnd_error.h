@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // r_x from random network distillation: Qx trained on RND's novelty (the paper's ablation).
 #pragma once
 

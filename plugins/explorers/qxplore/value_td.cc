@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ValueTdError: V(s)'s TD error as r_x, and its TD(0) step.
 #include "value_td.h"
 

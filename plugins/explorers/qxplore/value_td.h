@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // r_x from the TD error of a state-value function V(s): the single-policy ablation.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // WindowStats: running sums between reports.
 #include "window_stats.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Mean, std and max of a scalar since the last report, in a form a checkpoint can hold.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // rnd-v1: random network distillation on top of the learner's noisy greedy actions.
 #include "rnd_explorer.h"
 

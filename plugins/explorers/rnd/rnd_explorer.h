@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // rnd-v1: one actor with the learner's noisy greedy action; learner batches get
 // r + beta * (RND error of the next observation / running std of the intrinsic return).
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ddqn-v1: the learner (greedy acting, double-DQN targets, Huber steps, target copies,
 // TD errors, checkpoints).
 #include "ddqn.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ddqn-v1: dueling double DQN for Discrete action spaces, over dense layers (with a
 // convolution in front for image observations), with Dopamine's DQN settings as defaults
 // (Huber loss, centred RMSProp, periodic target copies).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Registration of the ddqn plugin: one learner component, ddqn-v1.
 #include "xplore/plugin.h"
 

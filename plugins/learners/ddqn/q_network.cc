@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The Q network: an optional convolution, trunk and heads as Mlp blocks, the dueling
 // combine and its backward.
 #include "q_network.h"

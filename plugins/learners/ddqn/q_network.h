@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // A Q network: for image observations a convolution first, then a shared MLP trunk, then
 // either a dueling head (value and advantage streams, Q = V + A - mean A) or a plain head
 // straight to Q.

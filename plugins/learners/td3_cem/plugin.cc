@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Registration of the td3_cem plugin: one learner component, td3_cem-v1.
 #include "xplore/plugin.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // td3_cem-v1: the learner (critic and actor steps, CEM policy, TD targets, checkpoints).
 #include "td3_cem.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // td3_cem-v1: TD3 (twin critics, target smoothing, delayed soft targets) whose policy is
 // the cross-entropy method over Q1, or optionally a deterministic tanh actor.
 #pragma once

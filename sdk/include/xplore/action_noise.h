@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Behaviour noise on a learner's greedy action, shared by explorers: Gaussian or
 // uniform-with-probability-epsilon for Box actions, epsilon-greedy for Discrete ones,
 // with a linear epsilon schedule (the parameters of epsilon_greedy-v1).

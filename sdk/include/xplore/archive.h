@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Checkpoint archives: named, typed entries with a checksum, written and read whole.
 #pragma once
 

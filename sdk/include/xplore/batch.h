@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // A minibatch of transitions in row-major float buffers owned by the SDK.
 #pragma once
 

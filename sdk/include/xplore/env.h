@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The environment interface: spaces, reset and step, Gymnasium's conventions.
 #pragma once
 

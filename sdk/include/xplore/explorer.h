@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The explorer interface: how behaviour data is gathered and what the learner trains on.
 #pragma once
 

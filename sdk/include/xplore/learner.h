@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The learner interface: a value-based agent that acts, updates and reports TD errors.
 #pragma once
 

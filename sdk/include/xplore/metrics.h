@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Named scalars that components report at evaluation time (losses, bonus statistics).
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Parameter schemas that components declare, and the validated values they receive.
 #pragma once
 

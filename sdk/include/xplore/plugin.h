@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The plugin descriptor every Xplore .so exports, and the macro that defines it.
 //
 //   XPLORE_PLUGIN("classic", "1.0.0", registry) {

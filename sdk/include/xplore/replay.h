@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // A replay stream: a fixed-capacity ring of transitions, sampled uniformly.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Seeded, counter-based random streams: cheap to derive by name and to save.
 #pragma once
 

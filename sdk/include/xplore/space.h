@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Observation and action spaces: bounded boxes of float32 and discrete sets.
 #pragma once
 

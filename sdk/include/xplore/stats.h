@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Running mean and standard deviation over vectors (Chan's parallel update).
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Versions and the toolchain tag that the plugin handshake compares.
 #pragma once
 

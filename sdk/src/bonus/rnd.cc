@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Random network distillation: the fixed target, the trained predictor, the observation
 // normaliser and the intrinsic-return scale.
 #include "xplore/bonus/rnd.h"

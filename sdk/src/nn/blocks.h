@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Element-wise work on aligned fixed-size blocks of Eigen arrays (internal to
 // libxplore_sdk). Every element of a buffer goes through the same code whatever the
 // buffer's address: over an unaligned buffer Eigen would peel a head and tail into scalar

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The cross-entropy method over tanh-squashed Gaussians, many problems per call.
 #include "xplore/nn/cem.h"
 

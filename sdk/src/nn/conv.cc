@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // 2-D convolution: im2col lowering, one GEMM per batch through Eigen's kernel with packing
 // blocks the layer owns, and backward (weights, bias, input through col2im).
 #include "xplore/nn/conv.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Eigen/Core, included the one way the SDK's kernels include it: without the warnings GCC
 // 12 gives inside its own AVX-512 headers (_mm512_undefined_ps, a false positive) and
 // Eigen 3.4's unused variables when it is not included as a system header.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // What the GEMM paths share: buffer growth, the matrix-vector cases (Eigen's GEMV, compiled
 // for baseline x86-64 like the rest of the library, so the same bits on every CPU), the
 // dispatch of every call to the path of the instruction set in use, and gemm_add's choice

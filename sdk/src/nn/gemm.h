@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The SDK's one matrix-product path (internal to libxplore_sdk): row-major float GEMM,
 // in three implementations of one contract, picked once per process by the instruction
 // set in use (xplore/nn/isa.h): a register-blocked kernel of our own for AVX-512

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The AVX2 + FMA GEMM of gemm.h: a 6 x 16 register-blocked kernel (12 accumulators, two B
 // vectors and a broadcast: 15 of the 16 registers) over A read in place (or from panels
 // packed 6 rows at a time) and row-major B (its 16-column panels packed where they serve

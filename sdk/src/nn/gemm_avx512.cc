@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The AVX-512 GEMM of gemm.h: a 12 x 32 register-blocked kernel (24 accumulators) over
 // A read in place (or from panels packed 12 rows at a time) and row-major B, in k blocks
 // of 256. Compiled for AVX-512 by the target pragma below, which covers this file's own

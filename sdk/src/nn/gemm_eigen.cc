@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The baseline GEMM of gemm.h, for CPUs without AVX2 and FMA (or XPLORE_ISA=baseline):
 // Eigen 3.4's own kernel, compiled for baseline x86-64 (SSE2 multiplies and adds, no FMA,
 // so its sums are its own), with packing blocks in thread-local buffers so a warm product

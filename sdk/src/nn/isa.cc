@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Which instruction set the kernels use: cpuid through GCC's __builtin_cpu_supports (which
 // also checks that the OS saves the wide registers), and XPLORE_ISA.
 #include "xplore/nn/isa.h"

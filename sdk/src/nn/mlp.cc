@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Fully connected network: forward, backward and grouped inference over row-major floats,
 // with Eigen maps over SDK-owned buffers (Eigen never appears in a header).
 #include "xplore/nn/mlp.h"

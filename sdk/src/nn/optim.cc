@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Adam and RMSProp over flat parameter spans, following PyTorch's update rules.
 #include "xplore/nn/optim.h"
 

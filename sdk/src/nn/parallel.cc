@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The SDK's thread pool: workers spin briefly between jobs (the products of one training
 // step come microseconds apart), then sleep on a condition variable.
 #include "parallel.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The SDK's compute threads inside libxplore_sdk: the public pool of xplore/nn/parallel.h,
 // under the name the layers use.
 #pragma once

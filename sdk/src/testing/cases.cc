@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Registered conformance cases, the standard specs, random batches and the report printer.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The Env conformance suite: Gymnasium's check_env, ported to Xplore's interface.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The Explorer conformance suite: actors, batches, determinism and save/load.
 #include <gtest/gtest.h>
 

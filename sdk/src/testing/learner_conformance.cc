@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The Learner conformance suite: valid actions, finite updates, determinism, save/load.
 #include <gtest/gtest.h>
 

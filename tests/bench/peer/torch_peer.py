@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: MIT
 """The PyTorch peer of tests/bench/nn_bench.cc: the same five network workloads, written
 the natural way in PyTorch (nn.Sequential of nn.Linear, autograd, torch.optim.Adam,
 torch.no_grad for inference; float32 on the CPU, nothing hand-fused).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The libFuzzer targets, built with clang (-fsanitize=fuzzer,address,undefined) apart from
 # the main (g++) build: tests/fuzz/CMakeLists.txt configures this project as an external
 # project when clang has libFuzzer. Each target compiles the few kernel and SDK sources it

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // libFuzzer target: the checkpoint reader on arbitrary bytes.
 //
 // Each input is parsed twice: as it is, and with its last four bytes replaced by the

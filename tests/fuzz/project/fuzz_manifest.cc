@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // libFuzzer target: the manifest loader on arbitrary bytes.
 //
 // The input is written to m.toml in a folder of this process's own, next to a valid

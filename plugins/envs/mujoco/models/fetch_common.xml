@@ -1,3 +1,4 @@
+<!-- SPDX-License-Identifier: MIT -->
 <!-- What the three Fetch scenes share outside the world body: physics options, arena
      sizes, defaults, the mocap weld and the finger actuators. Included at the top level
      of fetch_push.xml, fetch_slide.xml and fetch_pick_and_place.xml. -->

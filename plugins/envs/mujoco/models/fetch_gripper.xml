@@ -1,3 +1,4 @@
+<!-- SPDX-License-Identifier: MIT -->
 <!-- The gripper of primitives that stands in for the Fetch arm's meshes: a palm box and two
      sliding finger boxes, translated by three slide joints and held level. The env puts
      it (and the mocap body) at the task's start position on reset, so the bodies sit at

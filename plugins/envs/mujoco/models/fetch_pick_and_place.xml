@@ -1,3 +1,4 @@
+<!-- SPDX-License-Identifier: MIT -->
 <!-- FetchPickAndPlace: grasp a block and carry it to a goal on or above the table. Scene
      figures from Gym's robotics v1 (REFERENCE.md section 6); the gripper is our own. -->
 <mujoco model="fetch_pick_and_place">

@@ -1,3 +1,4 @@
+<!-- SPDX-License-Identifier: MIT -->
 <!-- FetchPush: push a block to a goal on the table, fingers held shut. Scene figures from
      Gym's robotics v1 (REFERENCE.md section 6); the gripper is our own (fetch_gripper.xml). -->
 <mujoco model="fetch_push">

@@ -1,3 +1,4 @@
+<!-- SPDX-License-Identifier: MIT -->
 <!-- FetchSlide: strike a puck so that it slides to a goal on a long, slippery table;
      fingers held shut. Scene figures from Gym's robotics v1 (REFERENCE.md section 6). -->
 <mujoco model="fetch_slide">

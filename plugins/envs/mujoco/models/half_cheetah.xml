@@ -1,3 +1,4 @@
+<!-- SPDX-License-Identifier: MIT -->
 <!-- HalfCheetah: a planar cheetah of capsules, built from Gym's v2/v3 figures
      (REFERENCE.md section 4). Written for Xplore; see ../README.md. -->
 <mujoco model="half_cheetah">

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Random network distillation (Burda et al., 2018) as a reusable novelty module: the
 // error of a trained predictor against a fixed random network, over normalised
 // observations, and the running scale RND divides that error by.

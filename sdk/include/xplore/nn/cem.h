@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The cross-entropy method over normalised actions in [-1, 1] (QT-Opt / CGP style).
 #pragma once
 

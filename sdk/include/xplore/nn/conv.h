@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // A 2-D convolution over channels-last float images, with backward for training.
 #pragma once
 

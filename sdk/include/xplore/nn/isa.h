@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The instruction set the SDK's kernels run on. libxplore_sdk carries its matrix products
 // for AVX-512, for AVX2 with FMA and for baseline x86-64 in one library, and picks the
 // best one the CPU has once, at first use (cpuid); the environment variable XPLORE_ISA

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // A fully connected network over row-major float buffers, with backward for training.
 #pragma once
 

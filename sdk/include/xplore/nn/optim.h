@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Optimisers over a flat parameter span: Adam and RMSProp (plain or centred).
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The SDK's compute threads, for plugins: run independent pieces of work (the twin
 // critics of TD3, say) side by side on the pool that the SDK's networks use.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The conformance suites' test cases: what a component under test is and how to make it.
 //
 // Every component, first-party or third-party, runs the same GoogleTest suites
