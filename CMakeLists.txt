@@ -8,6 +8,15 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# A unity build unless told otherwise (-DCMAKE_UNITY_BUILD=OFF): each target's sources
+# compile in batches, so Eigen's, toml++'s, Boost's and GoogleTest's headers are parsed
+# once a batch, not once a file. From clean on 2 cores, in one session: 7.6 min against
+# 11.2 (12.3 against 18.7 CPU-minutes). The ISA kernels stay files of their own
+# (sdk/CMakeLists.txt), and isa.only_the_kernels_use_wide_vectors checks the machine code.
+# The bits of a run are the same either way (the isa.same_numbers checks).
+if(NOT DEFINED CMAKE_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+endif()
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()

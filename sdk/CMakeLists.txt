@@ -24,6 +24,10 @@ add_library(xplore_sdk SHARED
   src/nn/optim.cc
 )
 add_library(xplore::sdk ALIAS xplore_sdk)
+# The ISA kernels are compiled for AVX2 or AVX-512 by a `#pragma GCC target` that holds to
+# the end of its translation unit: each stays a file of its own in a unity build, so no
+# other source is compiled for an instruction set the CPU may lack.
+set_source_files_properties(src/nn/gemm_avx2.cc src/nn/gemm_avx512.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_include_directories(xplore_sdk PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -26,3 +26,18 @@ xplore_same_numbers_case(qxplore ${pendulum} "--set" "explorer={ id = \"qxplore-
 xplore_same_numbers_case(ddqn_minatar_breakout --set env.id=minatar/Breakout-v0 --set trainer.total_steps=1600
   --set trainer.batch_size=32 "--set" "learner={ id = \"ddqn-v1\", hidden = 32, conv_filters = 8 }"
   "--set" "explorer={ id = \"epsilon_greedy-v1\", decay_steps = 1000 }")
+
+# Only the ISA kernels use wide vectors: the SDK, the command line and every plugin are
+# baseline x86-64 code, whatever batches a unity build makes (a leaked `#pragma GCC target`
+# would make an AVX2-only or SSE2-only CPU fault on the next file's code)
+# (lib/: the SDK, every plugin, the gymnasium host)
+add_test(NAME isa.only_the_kernels_use_wide_vectors
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/baseline_code.sh $<TARGET_FILE:xplore> ${CMAKE_BINARY_DIR}/lib)
+set_tests_properties(isa.only_the_kernels_use_wide_vectors PROPERTIES LABELS isa TIMEOUT 120)
+# ... and the check refuses a library where a target pragma leaked into a plain function
+add_library(isa_pragma_leak_fixture SHARED pragma_leak_fixture.cc)
+set_target_properties(isa_pragma_leak_fixture PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+add_test(NAME selftest.baseline_code_refuses_a_leaked_target
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/baseline_code.sh $<TARGET_FILE:isa_pragma_leak_fixture>)
+set_tests_properties(selftest.baseline_code_refuses_a_leaked_target PROPERTIES LABELS selftest TIMEOUT 60
+  PASS_REGULAR_EXPRESSION "FAIL: .*use wide vector registers:.*ymm.*xplore_fixture_scale")
