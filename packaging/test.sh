@@ -20,8 +20,7 @@ if [[ $sanitize != 1 ]]; then
 fi
 
 # The sanitizer build: -O1 keeps Eigen fast enough to test and the build short, and so
-# does a unity build (CMAKE_UNITY_BUILD: each target's sources compiled in batches, so
-# Eigen's and GoogleTest's headers are parsed once a batch, not once a file). Built:
+# does the unity build every build of the project is (CMakeLists.txt). Built:
 # every unit test (the MuJoCo ones included: they add about 2 CPU-minutes to the build,
 # 125 s, as the plugin's sources compile into each of their three programs and into
 # bullet_cheetah_test's cross-engine checks, and about 20 s to the run), kernel_test
@@ -33,7 +32,7 @@ fi
 start=$SECONDS
 asan=${XPLORE_ASAN_BUILD_DIR:-$root/build-asan}
 flags="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
-cmake -S "$root" -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DCMAKE_UNITY_BUILD=ON \
+cmake -S "$root" -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" -DCMAKE_SHARED_LINKER_FLAGS="$flags" \
   -DCMAKE_MODULE_LINKER_FLAGS="$flags" -DXPLORE_EXCLUDE_PLUGINS= -DXPLORE_PYTHON=OFF \
   -DXPLORE_COMPARE_WITH="${XPLORE_BUILD_DIR:-$root/build}/bin/xplore" >/dev/null
@@ -59,8 +58,13 @@ built=$((SECONDS - start))
 # here at 2 threads), and resume.corrupt_checkpoint_falls_back resumes under the sanitizers.
 # The same-numbers checks run here only against the Release build: this build's runs of
 # TD3-CEM, QXplore and DDQN must be its bits (issue 18: another optimisation level, and the
-# sanitizers' instrumentation, change no sum).
-skip='^(resume\.(sigkill_then_resume_matches|killed_three_times_.*)|isa\.same_numbers_(td3_cem|qxplore|ddqn_minatar_breakout))$'
+# sanitizers' instrumentation, change no sum). Also left out: the four unit cases that
+# train a learner for hundreds of updates to check what it learnt (150 CPU-s here, under
+# 10 in the Release build). They run the same update, act and CEM code as those training
+# runs, which the sanitizers see; what they add is the learning, which the Release build
+# checks. And the wide-vector check of the Release build's machine code.
+learning_cases='Td3Cem\.(CemGreedyActionFindsTheMaximumOfALearntQ|ActorPolicyLearnsTheMaximumOfALearntQ|CriticRegressesToTheRewardWithGammaZero)|Ddqn\.QRegressesToTheRewardWithGammaZero'
+skip="^(resume\.(sigkill_then_resume_matches|killed_three_times_.*)|isa\.(same_numbers_(td3_cem|qxplore|ddqn_minatar_breakout)|only_the_kernels_use_wide_vectors)|$learning_cases)\$"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=1 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir "$asan" -L '^(unit|kernel|loader|cli|resume|isa|bench)$' -E "$skip" --output-on-failure -j "$jobs" || status=$?
@@ -76,7 +80,7 @@ echo "sanitizers: ${#targets[@]} test programs built in ${built} s, run in $((SE
 start=$SECONDS
 tsan=${XPLORE_TSAN_BUILD_DIR:-$root/build-tsan}
 flags="-fsanitize=thread -fno-omit-frame-pointer"
-cmake -S "$root" -B "$tsan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DCMAKE_UNITY_BUILD=ON \
+cmake -S "$root" -B "$tsan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" -DCMAKE_SHARED_LINKER_FLAGS="$flags" \
   -DCMAKE_MODULE_LINKER_FLAGS="$flags" -DXPLORE_EXCLUDE_PLUGINS= -DXPLORE_PYTHON=OFF >/dev/null
 runs=("nn_gemm_test --gtest_filter=Gemm.ResultsAreBitIdenticalAtAnyThreadCount:GemmPaths.*:ParallelFor.*"
