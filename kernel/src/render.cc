@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Rendering a run's policy: restore from a checkpoint, play evaluation episodes, draw
-// every n-th step into a VideoWriter.
+// every n-th step into a VideoWriter (those of them it wants: a strip wants few).
 #include "render.h"
 
 #include <cmath>
@@ -63,10 +63,16 @@ RenderSummary render_episodes(Experiment& x, const std::optional<fs::path>& chec
   const int limit = o.max_steps > 0 ? std::min(o.max_steps, spec.max_episode_steps) : spec.max_episode_steps;
   RenderSummary s;
   Frame frame;
-  auto draw = [&] {
+  long position = 0, drawn = -1;  // frames the episodes offer so far, and the last one drawn
+  auto draw_now = [&] {
     if (!env.render(o.width, o.height, frame))
       throw std::runtime_error("env " + x.manifest.env.id + " does not render");
-    video.add(frame);
+    video.add(frame, position);
+    drawn = position;
+  };
+  auto draw = [&] {
+    if (video.wants(position)) draw_now();
+    ++position;
   };
   for (int e = 0; e < o.episodes; ++e) {
     env.reset(evaluation_seed(x.root, e), obs);
@@ -83,6 +89,11 @@ RenderSummary render_episodes(Experiment& x, const std::optional<fs::path>& chec
     }
     s.returns.push_back(ret);
     s.success.push_back(success);
+  }
+  // a strip ends on the last state, whichever frames it wanted on the way
+  if (drawn != position - 1) {
+    --position;
+    draw_now();
   }
   s.frames = video.frames();
   s.width = frame.width;

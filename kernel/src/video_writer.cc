@@ -5,6 +5,8 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <stdexcept>
 
@@ -63,7 +65,11 @@ void VideoWriter::start_encoder(const Frame& first) {
   encoder_ = std::make_unique<Subprocess>(argv, options);
 }
 
-void VideoWriter::add(const Frame& frame) {
+bool VideoWriter::wants(long position) const {
+  return format_ != Format::png_strip || position % stride_ == 0;
+}
+
+void VideoWriter::add(const Frame& frame, long position) {
   if (count_ == 0) {
     width_ = frame.width;
     height_ = frame.height;
@@ -80,6 +86,36 @@ void VideoWriter::add(const Frame& frame) {
     kept_.push_back(frame);
   }
   ++count_;
+  if (format_ != Format::png_strip) return;
+  positions_.push_back(position);
+  // more than twice the strip: keep every other wanted one (and the newest, which may be
+  // the last), and want half as many
+  const std::size_t room = 2 * static_cast<std::size_t>(std::max(strip_frames_, 2));
+  if (kept_.size() <= room) return;
+  std::size_t to = 0;
+  for (std::size_t from = 0; from < kept_.size(); ++from) {
+    if (positions_[from] % (2 * stride_) != 0 && from + 1 != kept_.size()) continue;
+    // never onto itself: a vector moved onto itself may come out empty
+    if (to != from) kept_[to] = std::move(kept_[from]);
+    positions_[to++] = positions_[from];
+  }
+  kept_.resize(to);
+  positions_.resize(to);
+  stride_ *= 2;
+}
+
+std::vector<Frame> VideoWriter::strip_picks() const {
+  // for each of the strip's frames, the kept frame nearest its even share of first to last
+  const int count = std::clamp(strip_frames_, 1, static_cast<int>(kept_.size()));
+  const long last = positions_.back();
+  std::vector<Frame> picks;
+  std::size_t at = 0;
+  for (int k = 0; k < count; ++k) {
+    const double target = count == 1 ? 0.0 : static_cast<double>(k) * static_cast<double>(last) / (count - 1);
+    while (at + 1 < kept_.size() && std::abs(positions_[at + 1] - target) <= std::abs(positions_[at] - target)) ++at;
+    picks.push_back(kept_[at]);
+  }
+  return picks;
 }
 
 std::uintmax_t VideoWriter::finish() {
@@ -97,7 +133,11 @@ std::uintmax_t VideoWriter::finish() {
       break;
     }
     case Format::gif: write_bytes(partial_, encode_gif(kept_, std::max(2, (100 + fps_ / 2) / fps_))); break;
-    case Format::png_strip: write_bytes(partial_, encode_png(tile_strip(kept_, strip_frames_))); break;
+    case Format::png_strip: {
+      const std::vector<Frame> picks = strip_picks();
+      write_bytes(partial_, encode_png(tile_strip(picks, static_cast<int>(picks.size()))));
+      break;
+    }
   }
   fs::rename(partial_, file_);
   return fs::file_size(file_);

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -130,10 +131,51 @@ TEST(VideoWriter, mp4_has_every_frame) {
   ASSERT_TRUE(have_ffmpeg()) << "this test encodes with ffmpeg (packaging/setup.sh installs it)";
   const fs::path dir = temp_dir();
   VideoWriter v(dir / "v.mp4", 20, 8);
-  for (int k = 0; k < 12; ++k) v.add(test_frame(64, 48, static_cast<std::uint64_t>(k)));
+  for (int k = 0; k < 12; ++k) v.add(test_frame(64, 48, static_cast<std::uint64_t>(k)), k);
   EXPECT_GT(v.finish(), 0u);
   EXPECT_EQ(decode_with_ffmpeg(dir / "v.mp4").size(), 12u * 64 * 48 * 3);
   EXPECT_FALSE(fs::exists(dir / "v.mp4.partial.mp4"));
+  fs::remove_all(dir);
+}
+
+// A strip of 5 from 2001 frames (an evaluation episode of 2000 steps) draws a few dozen
+// of them, not 2001, and shows the first, the last and three near the even shares between
+TEST(VideoWriter, png_strip_draws_few_frames_and_spaces_them_evenly) {
+  ASSERT_TRUE(have_ffmpeg()) << "this test decodes with ffmpeg (packaging/setup.sh installs it)";
+  const fs::path dir = temp_dir();
+  VideoWriter v(dir / "s.png", 20, 5);
+  // frame p is one pixel whose red and green hold p
+  auto frame_at = [](long p) {
+    Frame f;
+    f.width = f.height = 1;
+    f.rgb = {static_cast<std::uint8_t>(p % 256), static_cast<std::uint8_t>(p / 256), 0};
+    return f;
+  };
+  const long frames = 2001;
+  long drawn = 0, last_drawn = -1;
+  for (long p = 0; p < frames; ++p) {
+    if (!v.wants(p)) continue;
+    v.add(frame_at(p), p);
+    ++drawn;
+    last_drawn = p;
+  }
+  if (last_drawn != frames - 1) {
+    v.add(frame_at(frames - 1), frames - 1);  // the last state, as render.cc adds it
+    ++drawn;
+  }
+  EXPECT_LT(drawn, 60);
+  EXPECT_EQ(v.frames(), drawn);
+  EXPECT_GT(v.finish(), 0u);
+  const std::vector<std::uint8_t> rgb = decode_with_ffmpeg(dir / "s.png");
+  ASSERT_EQ(rgb.size(), 5u * 3);
+  for (int k = 0; k < 5; ++k) {
+    const long shown = rgb[3 * k] + 256L * rgb[3 * k + 1];
+    const long even = k * (frames - 1) / 4;
+    EXPECT_LE(std::abs(shown - even), 64) << "strip frame " << k << " shows frame " << shown << ", not near " << even;
+    if (k == 0 || k == 4) {
+      EXPECT_EQ(shown, even) << "the strip starts on the first frame and ends on the last";
+    }
+  }
   fs::remove_all(dir);
 }
 
@@ -141,7 +183,7 @@ TEST(VideoWriter, refuses_unknown_formats_and_mismatched_frames) {
   EXPECT_THROW(VideoWriter::format_of("out.avi"), std::invalid_argument);
   const fs::path dir = temp_dir();
   VideoWriter v(dir / "v.gif", 20, 8);
-  v.add(test_frame(16, 16, 1));
-  EXPECT_THROW(v.add(test_frame(18, 16, 1)), std::invalid_argument);
+  v.add(test_frame(16, 16, 1), 0);
+  EXPECT_THROW(v.add(test_frame(18, 16, 1), 1), std::invalid_argument);
   fs::remove_all(dir);
 }
