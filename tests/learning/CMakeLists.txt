@@ -45,18 +45,21 @@ set_tests_properties(learning.cartpole_ddqn PROPERTIES LABELS learning TIMEOUT 6
 
 # QXplore escapes MountainCarContinuous's do-nothing maximum and epsilon-greedy does not
 # (issue 4): checked by the quickstart's sweep (tests/sweep: 3 of 3 against 0 of 3, the
-# same manifest as experiments/qxplore/mountain_car_*.toml at batch 128; seeds 1-10 give
-# 10 and 0, experiments/reference/quickstart_seeds). The two ten- and five-seed checks of
-# those manifests that stood here (at batch 64: 8 of 10 and 0 of 5) ran the same
-# experiment again for 18 CPU-minutes and were dropped to keep the suite under 30 minutes.
+# manifests of experiments/qxplore/mountain_car_*.toml at batch 128 and R_Q 0.5; seeds 1-10
+# give 10 and 0, experiments/reference/quickstart_ratio and quickstart_seeds). The two
+# ten- and five-seed checks of those manifests that stood here (at batch 64: 8 of 10 and 0
+# of 5) ran the same experiment again for 18 CPU-minutes and were dropped to keep the
+# suite under 30 minutes.
 set(seeds ${CMAKE_CURRENT_SOURCE_DIR}/seeds_reaching.sh)
 
 # dueling double DQN with MinAtar's conv network beats a random policy on MinAtar
-# Breakout after 40k steps: the final greedy evaluation (20 episodes) returns at least
-# 2.0, five times the random policy's 0.40 (issue 7; seed 1 gives 6.7)
+# Breakout after 20k steps, the end of its epsilon decay: the final greedy evaluation (20
+# episodes) returns at least 2.0, five times the random policy's 0.40 (issue 7). Seed 1,
+# run to the manifest's 40k: 1.55, 3.6, 4.0 and 4.8 at 10k to 40k; the check stops at 20k
+# to spend 75 CPU-s less.
 add_test(NAME learning.minatar_breakout_ddqn
   COMMAND ${expect} $<TARGET_FILE:xplore> ${PROJECT_SOURCE_DIR}/experiments/minatar/breakout_ddqn.toml
-          ${CMAKE_CURRENT_BINARY_DIR}/minatar_breakout_ddqn eval_return 2.0)
+          ${CMAKE_CURRENT_BINARY_DIR}/minatar_breakout_ddqn eval_return 2.0 --set trainer.total_steps=20000)
 set_tests_properties(learning.minatar_breakout_ddqn PROPERTIES LABELS learning TIMEOUT 900)
 
 # QXplore and RND find DeepSea's far reward; epsilon-greedy does not (issue 4, the discrete
