@@ -32,6 +32,13 @@ find_package(tomlplusplus REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(GTest REQUIRED)
+# what the kernel writes with: PNG (libpng), GIF (giflib), SHA-256 (Nettle); zlib's CRC-32
+# in the SDK's checkpoints
+find_package(ZLIB REQUIRED)
+find_package(PNG REQUIRED)
+find_package(GIF 5 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(nettle REQUIRED IMPORTED_TARGET nettle)
 
 # Where built binaries land, laid out like the install prefix so the kernel finds its
 # plugins the same way in both: bin/xplore and lib/xplore/plugins/*.so.

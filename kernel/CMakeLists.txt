@@ -3,7 +3,6 @@
 add_library(xplore_kernel STATIC
   src/check.cc
   src/components.cc
-  src/deflate.cc
   src/experiment.cc
   src/guarded.cc
   src/image_files.cc
@@ -36,7 +35,8 @@ add_dependencies(xplore_kernel xplore_build_info)
 target_compile_definitions(xplore_kernel PUBLIC BOOST_DLL_USE_STD_FS)
 # where the kernel looks for its plugins, relative to <prefix>: where they are installed
 target_compile_definitions(xplore_kernel PRIVATE XPLORE_PLUGIN_INSTALL_DIR="${XPLORE_PLUGIN_INSTALL_DIR}")
-target_link_libraries(xplore_kernel PUBLIC xplore_sdk xplore_conformance tomlplusplus::tomlplusplus Boost::headers ${CMAKE_DL_LIBS} Threads::Threads)
+target_link_libraries(xplore_kernel PUBLIC xplore_sdk xplore_conformance tomlplusplus::tomlplusplus Boost::headers ${CMAKE_DL_LIBS} Threads::Threads
+  PNG::PNG GIF::GIF PkgConfig::nettle)
 
 add_executable(xplore src/main.cc)
 add_executable(xplore::xplore ALIAS xplore)

@@ -31,7 +31,7 @@ set_source_files_properties(src/nn/gemm_avx2.cc src/nn/gemm_avx512.cc PROPERTIES
 target_include_directories(xplore_sdk PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(xplore_sdk PRIVATE Eigen3::Eigen Threads::Threads)
+target_link_libraries(xplore_sdk PRIVATE Eigen3::Eigen Threads::Threads ZLIB::ZLIB)
 set_target_properties(xplore_sdk PROPERTIES
   OUTPUT_NAME xplore_sdk
   VERSION ${PROJECT_VERSION}

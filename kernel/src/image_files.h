@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Writing RGB frames as PNG images and animated GIFs, with no image library.
+// Writing RGB frames as PNG images (libpng) and animated GIFs (giflib).
 #pragma once
 
 #include <array>
@@ -11,8 +11,7 @@
 
 namespace xplore::kernel {
 
-// The bytes of an 8-bit RGB PNG of one frame (each row filtered with the best of None,
-// Sub and Up by the sum-of-magnitudes rule, then DEFLATE-compressed).
+// The bytes of an 8-bit RGB PNG of one frame.
 std::vector<std::uint8_t> encode_png(const Frame& frame);
 
 // The bytes of a looping GIF89a animation, `centiseconds` per frame, colours mapped to a

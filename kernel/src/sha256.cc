@@ -1,79 +1,52 @@
 // SPDX-License-Identifier: MIT
-// SHA-256: 64-byte blocks, the message padded with a 1 bit, zeros and its bit length.
+// SHA-256 through Nettle (Debian's nettle-dev): a file is hashed in 64 KiB reads.
 #include "sha256.h"
+
+#include <nettle/sha2.h>
 
 #include <array>
 #include <fstream>
-#include <iterator>
 #include <stdexcept>
 #include <vector>
 
 namespace xplore::kernel {
 namespace {
 
-constexpr std::array<std::uint32_t, 64> kRound = {
-    0x428a2f98, 0x71374491, 0xb5c0fbcf, 0xe9b5dba5, 0x3956c25b, 0x59f111f1, 0x923f82a4, 0xab1c5ed5, 0xd807aa98, 0x12835b01,
-    0x243185be, 0x550c7dc3, 0x72be5d74, 0x80deb1fe, 0x9bdc06a7, 0xc19bf174, 0xe49b69c1, 0xefbe4786, 0x0fc19dc6, 0x240ca1cc,
-    0x2de92c6f, 0x4a7484aa, 0x5cb0a9dc, 0x76f988da, 0x983e5152, 0xa831c66d, 0xb00327c8, 0xbf597fc7, 0xc6e00bf3, 0xd5a79147,
-    0x06ca6351, 0x14292967, 0x27b70a85, 0x2e1b2138, 0x4d2c6dfc, 0x53380d13, 0x650a7354, 0x766a0abb, 0x81c2c92e, 0x92722c85,
-    0xa2bfe8a1, 0xa81a664b, 0xc24b8b70, 0xc76c51a3, 0xd192e819, 0xd6990624, 0xf40e3585, 0x106aa070, 0x19a4c116, 0x1e376c08,
-    0x2748774c, 0x34b0bcb5, 0x391c0cb3, 0x4ed8aa4a, 0x5b9cca4f, 0x682e6ff3, 0x748f82ee, 0x78a5636f, 0x84c87814, 0x8cc70208,
-    0x90befffa, 0xa4506ceb, 0xbef9a3f7, 0xc67178f2};
-
-std::uint32_t rotr(std::uint32_t x, int n) { return (x >> n) | (x << (32 - n)); }
-
-void compress(std::array<std::uint32_t, 8>& h, const std::uint8_t* block) {
-  std::array<std::uint32_t, 64> w{};
-  for (int t = 0; t < 16; ++t)
-    w[t] = (std::uint32_t(block[4 * t]) << 24) | (std::uint32_t(block[4 * t + 1]) << 16) |
-           (std::uint32_t(block[4 * t + 2]) << 8) | std::uint32_t(block[4 * t + 3]);
-  for (int t = 16; t < 64; ++t) {
-    const std::uint32_t s0 = rotr(w[t - 15], 7) ^ rotr(w[t - 15], 18) ^ (w[t - 15] >> 3);
-    const std::uint32_t s1 = rotr(w[t - 2], 17) ^ rotr(w[t - 2], 19) ^ (w[t - 2] >> 10);
-    w[t] = w[t - 16] + s0 + w[t - 7] + s1;
+std::string hex(const std::array<std::uint8_t, SHA256_DIGEST_SIZE>& digest) {
+  static const char* digits = "0123456789abcdef";
+  std::string out;
+  for (std::uint8_t b : digest) {
+    out += digits[b >> 4];
+    out += digits[b & 0xF];
   }
-  auto [a, b, c, d, e, f, g, k] = h;
-  for (int t = 0; t < 64; ++t) {
-    const std::uint32_t t1 = k + (rotr(e, 6) ^ rotr(e, 11) ^ rotr(e, 25)) + ((e & f) ^ (~e & g)) + kRound[t] + w[t];
-    const std::uint32_t t2 = (rotr(a, 2) ^ rotr(a, 13) ^ rotr(a, 22)) + ((a & b) ^ (a & c) ^ (b & c));
-    k = g;
-    g = f;
-    f = e;
-    e = d + t1;
-    d = c;
-    c = b;
-    b = a;
-    a = t1 + t2;
-  }
-  const std::array<std::uint32_t, 8> add = {a, b, c, d, e, f, g, k};
-  for (int i = 0; i < 8; ++i) h[i] += add[i];
+  return out;
 }
 
 }  // namespace
 
 std::string sha256_hex(std::span<const std::uint8_t> bytes) {
-  std::array<std::uint32_t, 8> h = {0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
-                                    0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
-  const std::size_t full = bytes.size() / 64;
-  for (std::size_t i = 0; i < full; ++i) compress(h, &bytes[i * 64]);
-  std::vector<std::uint8_t> tail(bytes.begin() + static_cast<std::ptrdiff_t>(full * 64), bytes.end());
-  tail.push_back(0x80);
-  while (tail.size() % 64 != 56) tail.push_back(0);
-  const std::uint64_t bits = static_cast<std::uint64_t>(bytes.size()) * 8;
-  for (int shift = 56; shift >= 0; shift -= 8) tail.push_back(static_cast<std::uint8_t>(bits >> shift));
-  for (std::size_t i = 0; i < tail.size(); i += 64) compress(h, &tail[i]);
-  static const char* hex = "0123456789abcdef";
-  std::string out;
-  for (std::uint32_t v : h)
-    for (int shift = 28; shift >= 0; shift -= 4) out += hex[(v >> shift) & 0xF];
-  return out;
+  sha256_ctx ctx;
+  sha256_init(&ctx);
+  sha256_update(&ctx, bytes.size(), bytes.data());
+  std::array<std::uint8_t, SHA256_DIGEST_SIZE> digest;
+  sha256_digest(&ctx, digest.size(), digest.data());
+  return hex(digest);
 }
 
 std::string sha256_hex_of_file(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw std::runtime_error("cannot read " + file.string());
-  const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return sha256_hex(bytes);
+  sha256_ctx ctx;
+  sha256_init(&ctx);
+  std::vector<char> buffer(1 << 16);
+  while (in) {
+    in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+    sha256_update(&ctx, static_cast<std::size_t>(in.gcount()), reinterpret_cast<const std::uint8_t*>(buffer.data()));
+  }
+  if (in.bad()) throw std::runtime_error("cannot read " + file.string());
+  std::array<std::uint8_t, SHA256_DIGEST_SIZE> digest;
+  sha256_digest(&ctx, digest.size(), digest.data());
+  return hex(digest);
 }
 
 }  // namespace xplore::kernel

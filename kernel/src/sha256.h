@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// SHA-256 (FIPS 180-4), for recording exactly which plugin files a run loaded.
+// SHA-256 (Nettle), for recording exactly which plugin files a run loaded.
 #pragma once
 
 #include <cstdint>

@@ -4,6 +4,8 @@
 
 #include <unistd.h>
 
+#include <boost/crc.hpp>
+
 #include <array>
 #include <chrono>
 #include <cstring>
@@ -15,16 +17,6 @@ namespace fs = std::filesystem;
 
 namespace xplore::kernel {
 namespace {
-
-std::array<std::uint32_t, 256> make_table() {
-  std::array<std::uint32_t, 256> t{};
-  for (std::uint32_t i = 0; i < 256; ++i) {
-    std::uint32_t c = i;
-    for (int k = 0; k < 8; ++k) c = (c & 1) ? 0x82F63B78u ^ (c >> 1) : c >> 1;
-    t[i] = c;
-  }
-  return t;
-}
 
 // protobuf wire format: varints, tags, length-delimited fields
 void put_varint(std::vector<std::uint8_t>& out, std::uint64_t v) {
@@ -158,11 +150,11 @@ std::string parse_event(Reader r, std::vector<ScalarEvent>& out) {
 
 }  // namespace
 
-std::uint32_t crc32c(const std::uint8_t* data, std::size_t n, std::uint32_t seed) {
-  static const auto table = make_table();
-  std::uint32_t c = ~seed;
-  for (std::size_t i = 0; i < n; ++i) c = table[(c ^ data[i]) & 0xFF] ^ (c >> 8);
-  return ~c;
+std::uint32_t crc32c(const std::uint8_t* data, std::size_t n) {
+  // Castagnoli's polynomial, reflected, all ones in and out (Boost.CRC)
+  boost::crc_optimal<32, 0x1EDC6F41, 0xFFFFFFFF, 0xFFFFFFFF, true, true> crc;
+  crc.process_bytes(data, n);
+  return crc.checksum();
 }
 
 std::uint32_t masked_crc32c(const std::uint8_t* data, std::size_t n) {

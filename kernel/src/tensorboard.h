@@ -12,7 +12,7 @@
 namespace xplore::kernel {
 
 // CRC-32C (Castagnoli), and TFRecord's masked form of it.
-std::uint32_t crc32c(const std::uint8_t* data, std::size_t n, std::uint32_t seed = 0);
+std::uint32_t crc32c(const std::uint8_t* data, std::size_t n);
 std::uint32_t masked_crc32c(const std::uint8_t* data, std::size_t n);
 
 // One scalar as TensorBoard stores it.

@@ -2,6 +2,9 @@
 // Checkpoint archives: a typed key-value table with a CRC-32 over the whole file.
 #include "xplore/archive.h"
 
+#include <zlib.h>
+
+#include <algorithm>
 #include <array>
 #include <cstring>
 
@@ -23,16 +26,6 @@ const char* type_name(std::uint8_t t) {
   return "unknown";
 }
 
-std::array<std::uint32_t, 256> make_crc_table() {
-  std::array<std::uint32_t, 256> t{};
-  for (std::uint32_t i = 0; i < 256; ++i) {
-    std::uint32_t c = i;
-    for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-    t[i] = c;
-  }
-  return t;
-}
-
 void append(std::vector<std::uint8_t>& out, const void* p, std::size_t n) {
   const auto* b = static_cast<const std::uint8_t*>(p);
   out.insert(out.end(), b, b + n);
@@ -48,10 +41,14 @@ void append_pod(std::vector<std::uint8_t>& out, T v) {
 ArchiveError::~ArchiveError() = default;
 
 std::uint32_t crc32(std::span<const std::uint8_t> bytes, std::uint32_t seed) {
-  static const auto table = make_crc_table();
-  std::uint32_t c = ~seed;
-  for (std::uint8_t b : bytes) c = table[(c ^ b) & 0xFF] ^ (c >> 8);
-  return ~c;
+  // zlib's, in pieces its uInt length can hold
+  uLong c = seed;
+  for (std::size_t at = 0; at < bytes.size();) {
+    const std::size_t n = std::min<std::size_t>(bytes.size() - at, 1u << 30);
+    c = ::crc32(c, bytes.data() + at, static_cast<uInt>(n));
+    at += n;
+  }
+  return static_cast<std::uint32_t>(c);
 }
 
 struct ArchiveWriter::Store {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// The PNG, GIF and DEFLATE encoders, checked against an independent decoder (ffmpeg)
+// The PNG and GIF encoders (libpng, giflib), checked against an independent decoder (ffmpeg)
 // pixel for pixel, and the video writer's formats and errors.
 #include <gtest/gtest.h>
 
@@ -12,7 +12,6 @@
 #include <string>
 #include <vector>
 
-#include "deflate.h"
 #include "image_files.h"
 #include "video_writer.h"
 #include "xplore/rng.h"
@@ -64,16 +63,6 @@ std::vector<std::uint8_t> decode_with_ffmpeg(const fs::path& file) {
 bool have_ffmpeg() { return std::system("command -v ffmpeg >/dev/null 2>&1") == 0; }
 
 }  // namespace
-
-TEST(Deflate, adler32_matches_the_rfc_example) {
-  const std::string text = "Wikipedia";
-  EXPECT_EQ(adler32({reinterpret_cast<const std::uint8_t*>(text.data()), text.size()}), 0x11E60398u);
-}
-
-TEST(Deflate, compresses_repetitive_data) {
-  std::vector<std::uint8_t> flat(100000, 7);
-  EXPECT_LT(zlib_compress(flat).size(), 2000u) << "runs must become matches";
-}
 
 TEST(Png, decodes_to_the_same_pixels) {
   ASSERT_TRUE(have_ffmpeg()) << "this test decodes with ffmpeg (packaging/setup.sh installs it)";

@@ -84,7 +84,7 @@ class ArchiveReader {
   std::string prefix_;
 };
 
-// CRC-32 (IEEE) of a byte range.
+// CRC-32 (IEEE, zlib's) of a byte range; `seed` is the CRC of the bytes before it.
 std::uint32_t crc32(std::span<const std::uint8_t> bytes, std::uint32_t seed = 0);
 
 }  // namespace xplore

@@ -14,6 +14,9 @@ if(NOT XPLORE_ROOT)
 endif()
 find_package(Boost 1.74 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(nettle REQUIRED IMPORTED_TARGET nettle)
 
 set(sanitize -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
 add_compile_options(-O1 -g ${sanitize})
@@ -68,7 +71,8 @@ add_executable(fuzz_manifest fuzz_manifest.cc
 target_include_directories(fuzz_manifest PRIVATE ${Boost_INCLUDE_DIRS})
 # the loader's install folder (nothing is loaded from it here)
 target_compile_definitions(fuzz_manifest PRIVATE XPLORE_PLUGIN_INSTALL_DIR="lib/xplore/plugins")
-target_link_libraries(fuzz_manifest PRIVATE ${CMAKE_DL_LIBS} Threads::Threads)
+target_link_libraries(fuzz_manifest PRIVATE ${CMAKE_DL_LIBS} Threads::Threads ZLIB::ZLIB PkgConfig::nettle)
 
 # checkpoints: ArchiveReader::parse and every typed getter on the input
 add_executable(fuzz_archive fuzz_archive.cc ${sdk}/archive.cc ${sdk}/rng.cc)
+target_link_libraries(fuzz_archive PRIVATE ZLIB::ZLIB)
