@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// Video output: GIF and PNG strips are encoded here; MP4 frames are piped as raw RGB to
-// `ffmpeg -c:v libx264 -pix_fmt yuv420p`, the form every player reads.
+// Video output: GIF and PNG strips are encoded through image_files.h (giflib, libpng);
+// MP4 frames are piped as raw RGB to `ffmpeg -c:v libx264 -pix_fmt yuv420p`, the form
+// every player reads.
 #include "video_writer.h"
 
 #include <sys/wait.h>

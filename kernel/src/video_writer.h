@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Writes rendered frames to a video file chosen by its extension: .mp4 (H.264 through an
-// ffmpeg process), .gif (our encoder) or .png (a strip of evenly spaced frames, drawn
+// ffmpeg process), .gif (giflib) or .png (libpng: a strip of evenly spaced frames, drawn
 // sparsely: the caller asks which frames the strip wants before drawing them).
 #pragma once
 
