@@ -121,18 +121,17 @@ std::vector<std::uint8_t> encode_gif(std::span<const Frame> frames, int centisec
   return out;
 }
 
-Frame tile_strip(std::span<const Frame> frames, int count) {
+Frame tile_strip(std::span<const Frame> frames) {
   if (frames.empty()) throw std::invalid_argument("a strip needs at least one frame");
-  count = std::clamp(count, 1, static_cast<int>(frames.size()));
   const Frame& first = frames[0];
+  const int count = static_cast<int>(frames.size());
   Frame strip;
   strip.width = first.width * count;
   strip.height = first.height;
   strip.rgb.resize(static_cast<std::size_t>(strip.width) * strip.height * 3);
   const std::size_t row = static_cast<std::size_t>(first.width) * 3;
   for (int k = 0; k < count; ++k) {
-    const std::size_t pick = count == 1 ? 0 : k * (frames.size() - 1) / (count - 1);
-    const Frame& f = frames[pick];
+    const Frame& f = frames[static_cast<std::size_t>(k)];
     check_frame(f);
     if (f.width != first.width || f.height != first.height) throw std::invalid_argument("strip frames differ in size");
     for (int y = 0; y < f.height; ++y)

@@ -22,7 +22,7 @@ std::vector<std::uint8_t> encode_gif(std::span<const Frame> frames, int centisec
 std::uint8_t gif_palette_index(std::uint8_t r, std::uint8_t g, std::uint8_t b);
 std::array<std::uint8_t, 3> gif_palette_colour(std::uint8_t index);
 
-// `count` frames spaced evenly from first to last, side by side in one frame (a strip).
-Frame tile_strip(std::span<const Frame> frames, int count);
+// The frames side by side in one frame, in order (a strip; VideoWriter picks them).
+Frame tile_strip(std::span<const Frame> frames);
 
 }  // namespace xplore::kernel

@@ -64,14 +64,14 @@ RenderSummary render_episodes(Experiment& x, const std::optional<fs::path>& chec
   RenderSummary s;
   Frame frame;
   long position = 0, drawn = -1;  // frames the episodes offer so far, and the last one drawn
-  auto draw_now = [&] {
+  auto draw_at = [&](long at) {
     if (!env.render(o.width, o.height, frame))
       throw std::runtime_error("env " + x.manifest.env.id + " does not render");
-    video.add(frame, position);
-    drawn = position;
+    video.add(frame, at);
+    drawn = at;
   };
   auto draw = [&] {
-    if (video.wants(position)) draw_now();
+    if (video.wants(position)) draw_at(position);
     ++position;
   };
   for (int e = 0; e < o.episodes; ++e) {
@@ -91,10 +91,7 @@ RenderSummary render_episodes(Experiment& x, const std::optional<fs::path>& chec
     s.success.push_back(success);
   }
   // a strip ends on the last state, whichever frames it wanted on the way
-  if (drawn != position - 1) {
-    --position;
-    draw_now();
-  }
+  if (drawn != position - 1) draw_at(position - 1);
   s.frames = video.frames();
   s.width = frame.width;
   s.height = frame.height;

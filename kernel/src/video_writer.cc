@@ -136,7 +136,7 @@ std::uintmax_t VideoWriter::finish() {
     case Format::gif: write_bytes(partial_, encode_gif(kept_, std::max(2, (100 + fps_ / 2) / fps_))); break;
     case Format::png_strip: {
       const std::vector<Frame> picks = strip_picks();
-      write_bytes(partial_, encode_png(tile_strip(picks, static_cast<int>(picks.size()))));
+      write_bytes(partial_, encode_png(tile_strip(picks)));
       break;
     }
   }

@@ -104,10 +104,10 @@ TEST(Gif, palette_is_close_to_every_colour) {
       }
 }
 
-TEST(Strip, picks_first_and_last_and_evenly_between) {
+TEST(Strip, tiles_the_frames_side_by_side_in_order) {
   std::vector<Frame> frames;
-  for (int k = 0; k < 10; ++k) frames.push_back(Frame{2, 1, std::vector<std::uint8_t>(6, static_cast<std::uint8_t>(k))});
-  const Frame s = tile_strip(frames, 4);
+  for (int k = 0; k < 4; ++k) frames.push_back(Frame{2, 1, std::vector<std::uint8_t>(6, static_cast<std::uint8_t>(3 * k))});
+  const Frame s = tile_strip(frames);
   ASSERT_EQ(s.width, 8);
   ASSERT_EQ(s.height, 1);
   EXPECT_EQ(s.rgb[0], 0);
