@@ -38,9 +38,11 @@ target_compile_definitions(xplore_kernel PRIVATE XPLORE_PLUGIN_INSTALL_DIR="${XP
 target_link_libraries(xplore_kernel PUBLIC xplore_sdk xplore_conformance tomlplusplus::tomlplusplus Boost::headers ${CMAKE_DL_LIBS} Threads::Threads
   PNG::PNG GIF::GIF PkgConfig::nettle)
 
-add_executable(xplore src/main.cc)
+# the command line is CLI11's (Debian's libcli11-dev, header-only)
+find_package(CLI11 CONFIG REQUIRED)
+add_executable(xplore src/main.cc src/commands.cc)
 add_executable(xplore::xplore ALIAS xplore)
-target_link_libraries(xplore PRIVATE xplore_kernel)
+target_link_libraries(xplore PRIVATE xplore_kernel CLI11::CLI11)
 set_target_properties(xplore PROPERTIES EXPORT_NAME xplore)
 install(TARGETS xplore EXPORT xploreTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 add_subdirectory(python)

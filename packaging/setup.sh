@@ -11,6 +11,7 @@ packages=(
   libegl-dev libegl-mesa0 libgl1-mesa-dri ffmpeg
   libgtest-dev libgmock-dev libbenchmark-dev
   zlib1g-dev libpng-dev libgif-dev nettle-dev  # CRC-32, PNG, GIF and SHA-256
+  libcli11-dev  # the xplore command line
   gnuplot-nox
   clang-14 libclang-rt-14-dev  # tests/fuzz: the libFuzzer targets
   python3-dev python3-venv  # the Python package (packaging/python_env.sh makes its venv)

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 # End-to-end tests of the `xplore` command: manifests, errors, runs, listings, checks.
-add_executable(cli_test cli_test.cc report_test.cc)
+add_executable(cli_test cli_test.cc command_line_test.cc report_test.cc)
 target_link_libraries(cli_test PRIVATE GTest::gtest GTest::gtest_main)
 target_compile_definitions(cli_test PRIVATE
   XPLORE_BIN="$<TARGET_FILE:xplore>"

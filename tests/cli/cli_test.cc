@@ -270,10 +270,4 @@ TEST(Cli, check_of_an_unknown_id_suggests_one) {
   EXPECT_NE(r.output.find("did you mean 'classic/Pendulum-v1'?"), std::string::npos) << r.output;
 }
 
-TEST(Cli, unknown_command_is_a_usage_error) {
-  const auto r = run("frobnicate");
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.output.find("unknown command 'frobnicate'"), std::string::npos);
-}
-
 }  // namespace

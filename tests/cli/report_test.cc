@@ -110,7 +110,7 @@ TEST_F(CliRun, report_gives_the_runs_numbers_settings_provenance_and_notes) {
   EXPECT_NE(none.output.find("no run folders"), std::string::npos) << none.output;
   const auto bad = run("report " + runs.string() + " -o " + (out / "x").string() + " --milestones 50,abc");
   EXPECT_EQ(bad.exit_code, 2);
-  EXPECT_NE(bad.output.find("--milestones expects a number, got 'abc'"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("xplore report: --milestones: expects a finite number, got 'abc'"), std::string::npos) << bad.output;
 }
 
 }  // namespace
