@@ -42,7 +42,7 @@ set +e
 "$xplore" render "$run_dir" -o "$work/x.gif" --policy qx 2>"$work/err3.txt"; code3=$?
 set -e
 [[ $code1 == 2 ]] && grep -q "expected .mp4, .gif or .png" "$work/err1.txt" || fail "avi: exit $code1: $(cat "$work/err1.txt")"
-[[ $code2 == 2 ]] && grep -q "size expects" "$work/err2.txt" || fail "size: exit $code2: $(cat "$work/err2.txt")"
+[[ $code2 == 2 ]] && grep -q -- "--size: expects WIDTHxHEIGHT" "$work/err2.txt" || fail "size: exit $code2: $(cat "$work/err2.txt")"
 [[ $code3 == 1 ]] && grep -q "this run has: learner, random" "$work/err3.txt" || fail "policy: exit $code3: $(cat "$work/err3.txt")"
 [[ ! -e $work/x.gif && ! -e $work/x.gif.partial.gif ]] || fail "a refused render left a file"
 echo "refusals: exit codes 2, 2, 1 with clear messages"
