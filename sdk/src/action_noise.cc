@@ -121,10 +121,14 @@ std::string ActionNoise::mode_name() const {
 void ActionNoise::report(Metrics& out) {
   if (uses_epsilon()) out.add("epsilon", epsilon_at(steps_));
   else out.add("sigma", config_.sigma);
-  out.add("random_fraction",
-          window_steps_ ? static_cast<double>(window_random_) / static_cast<double>(window_steps_) : 0.0);
+  out.add("random_fraction", take_random_fraction());
+}
+
+double ActionNoise::take_random_fraction() {
+  const double f = window_steps_ ? static_cast<double>(window_random_) / static_cast<double>(window_steps_) : 0.0;
   window_steps_ = 0;
   window_random_ = 0;
+  return f;
 }
 
 void ActionNoise::save(ArchiveWriter& out, std::string_view name) const {

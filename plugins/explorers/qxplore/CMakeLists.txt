@@ -4,7 +4,6 @@ xplore_add_plugin(qxplore SOURCES
   plugin.cc
   qxplore.cc
   config.cc
-  action_noise.cc
   mixing.cc
   intrinsic.cc
   learner_td.cc

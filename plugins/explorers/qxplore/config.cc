@@ -16,16 +16,8 @@ ParamSchema make_schema() {
   s.add_real("ratio_qx", 0.75, "R_Qx: share of Qx's batch drawn from the Qx actor's stream").range(0.0, 1.0);
   s.add_real("rx_scale", 1.0, "r_x is multiplied by this before Qx (or the single policy) sees it").range(0.0, 1e6);
 
-  // behaviour noise, the same options as epsilon_greedy-v1, applied to both actors
-  s.add_string("noise", "gaussian",
-               "continuous actions: \"gaussian\" (greedy + N(0, sigma) x half range) or \"uniform\" (a uniform action "
-               "with probability epsilon); discrete actions always use epsilon")
-      .one_of({"gaussian", "uniform"});
-  s.add_real("sigma", 0.1, "Gaussian noise scale, as a fraction of half the action range (TD3's 0.1)").range(0.0, 10.0);
-  s.add_real("epsilon", 1.0, "probability of a random action at the start of the schedule").range(0.0, 1.0);
-  s.add_real("epsilon_final", 0.01, "probability of a random action once the decay is over").range(0.0, 1.0);
-  s.add_int("decay_start", 0, "behaviour steps of each actor before the epsilon decay begins").at_least(0);
-  s.add_int("decay_steps", 250000, "behaviour steps over which epsilon falls linearly to epsilon_final").at_least(0);
+  // behaviour noise, the SDK's (the options of epsilon_greedy-v1), for each actor on its own
+  ActionNoise::add_to_schema(s);
 
   // the auxiliary network of the ablations
   s.add_int("aux_hidden", 64, "units per hidden layer of the reward predictor or V(s)").range(1, 8192);
@@ -63,19 +55,7 @@ Config config_from_params(const Params& p) {
   c.ratio_qx = p.get_real("ratio_qx");
   c.rx_scale = p.get_real("rx_scale");
 
-  const std::string& noise = p.get_string("noise");
-  if (noise == "gaussian") c.noise.kind = NoiseKind::gaussian;
-  else if (noise == "uniform") c.noise.kind = NoiseKind::uniform;
-  else throw ParamError("noise", "unknown noise \"" + noise + "\"; expected gaussian or uniform");
-  c.noise.sigma = p.get_real("sigma");
-  c.noise.epsilon = p.get_real("epsilon");
-  c.noise.epsilon_final = p.get_real("epsilon_final");
-  if (c.noise.epsilon_final > c.noise.epsilon)
-    throw ParamError("epsilon_final", "epsilon_final (" + std::to_string(c.noise.epsilon_final) +
-                                          ") must not exceed epsilon (" + std::to_string(c.noise.epsilon) +
-                                          "); the schedule only decays");
-  c.noise.decay_start = static_cast<std::uint64_t>(p.get_int("decay_start"));
-  c.noise.decay_steps = static_cast<std::uint64_t>(p.get_int("decay_steps"));
+  c.noise = ActionNoise::config_from(p);
 
   c.aux.hidden = static_cast<int>(p.get_int("aux_hidden"));
   c.aux.layers = static_cast<int>(p.get_int("aux_layers"));

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string>
 
+#include "xplore/action_noise.h"
 #include "xplore/bonus/rnd.h"
 #include "xplore/params.h"
 
@@ -19,22 +20,6 @@ enum class RewardKind {
   td_signed,          // -delta of the primary learner (ablation)
   reward_prediction,  // |r - r_hat(s, a)| of a 1-step reward predictor (ablation)
   rnd,                // random network distillation error of s' (ablation)
-};
-
-// How a behaviour actor perturbs its policy's greedy action.
-enum class NoiseKind {
-  gaussian,  // Box: greedy + N(0, sigma) x half range, clipped
-  uniform,   // Box: a uniform action with probability epsilon, else greedy
-};
-
-// The behaviour noise of both actors (Discrete spaces always use the epsilon schedule).
-struct NoiseConfig {
-  NoiseKind kind = NoiseKind::gaussian;
-  double sigma = 0.1;
-  double epsilon = 1.0;
-  double epsilon_final = 0.01;
-  std::uint64_t decay_start = 0;
-  std::uint64_t decay_steps = 250000;
 };
 
 // The small network of the ablations: the reward predictor or V(s).
@@ -53,7 +38,7 @@ struct Config {
   double ratio_q = 0.75;   // share of Q's batch drawn from Q's own stream
   double ratio_qx = 0.75;  // share of Qx's batch drawn from Qx's own stream
   double rx_scale = 1.0;   // r_x is multiplied by this before use
-  NoiseConfig noise;
+  NoiseConfig noise;  // both actors' behaviour noise, the SDK's (epsilon_greedy-v1's options)
   AuxConfig aux;
   bonus::RndConfig rnd;
   Params qx;  // learner settings of Qx that differ from [learner]

@@ -23,10 +23,6 @@ QXplore::QXplore(Config config, const ExplorerContext& context)
   if (const std::string problem = spec_.action.validate(); !problem.empty())
     throw std::invalid_argument(where + "bad action space: " + problem);
 
-  // each actor's noise draws from a stream of its own
-  for (int a = 0; a < 2; ++a)
-    noise_[a] = ActionNoise(config_.noise, spec_.action, context.rng.derive(a == 0 ? "noise_q" : "noise_qx"));
-
   // Qx: a second learner of the primary's kind, from the manifest's [learner] table
   if (!config_.single_policy) {
     if (!context.make_learner)
@@ -35,6 +31,9 @@ QXplore::QXplore(Config config, const ExplorerContext& context)
     qx_ = context.make_learner(config_.qx, "qxplore/qx");
     if (!qx_) throw std::invalid_argument(where + "the kernel made no learner for Qx");
   }
+  // each actor's noise over its own policy, drawing from a stream of its own
+  noise_[0] = ActionNoise(config_.noise, spec_.action, learner_, context.rng.derive("noise_q"));
+  if (qx_) noise_[1] = ActionNoise(config_.noise, spec_.action, qx_.get(), context.rng.derive("noise_qx"));
   intrinsic_ = make_intrinsic(config_, context, context.rng.derive("aux_init"));
 
   const std::size_t rows = context.batch_size ? context.batch_size : 1;
@@ -55,14 +54,7 @@ void QXplore::act(int actor, std::span<const float> obs, std::span<float> action
   if (action.size() != spec_.action.dim())
     throw std::invalid_argument(std::string(kComponentId) + ": action buffer has " + std::to_string(action.size()) +
                                 " floats, expected " + std::to_string(spec_.action.dim()));
-  ActionNoise& noise = noise_[static_cast<std::size_t>(actor)];
-  if (noise.begin_step()) {
-    noise.random_action(action);
-    return;
-  }
-  Learner& policy = actor == 0 ? *learner_ : *qx_;
-  policy.act(obs, ActMode::greedy, action);
-  noise.perturb(action);
+  noise_[static_cast<std::size_t>(actor)].act(obs, action);
 }
 
 void QXplore::observe(int actor, const TransitionView& t) {
@@ -164,7 +156,7 @@ std::string QXplore::layout() const {
   std::string s = config_.single_policy ? "single_policy" : "two_policy";
   s += std::string("/") + reward_name(config_.reward);
   if (spec_.action.is_discrete()) s += "/discrete";
-  else s += config_.noise.kind == NoiseKind::gaussian ? "/gaussian" : "/uniform";
+  else s += config_.noise.noise == Noise::gaussian ? "/gaussian" : "/uniform";
   return s;
 }
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "action_noise.h"
+#include "xplore/action_noise.h"
 #include "config.h"
 #include "episode_stats.h"
 #include "intrinsic.h"

@@ -61,6 +61,9 @@ class ActionNoise {
 
   // Adds epsilon (or sigma) and random_fraction, then resets the window behind the latter.
   void report(Metrics& out);
+  // The share of behaviour steps since the last call (or report) that took a random
+  // action; resets the window.
+  double take_random_fraction();
   // Writes the counters and the stream under "name/".
   void save(ArchiveWriter& out, std::string_view name) const;
   // Restores them; throws ArchiveError when the checkpoint was written in another mode.
