@@ -280,6 +280,7 @@ void BulletCheetah::substeps(std::span<const float> action) {
 
 StepResult BulletCheetah::step(std::span<const float> action, std::span<float> observation) {
   episode_.check_step(action, kActionDim, observation, kObservationDim);
+  episode_.check_finite(action);
   std::array<float, kActionDim> a;
   for (int i = 0; i < kActionDim; ++i) a[i] = std::clamp(action[i], -1.0f, 1.0f);
   const double x_before = x();
@@ -288,6 +289,7 @@ StepResult BulletCheetah::step(std::span<const float> action, std::span<float> o
   StepResult r;
   r.reward = static_cast<float>(reward(x_before, x(), a));
   r.truncated = episode_.count_step(config_.max_episode_steps);
+  episode_.end_if(r.truncated);
   write_observation(observation);
   return r;
 }
@@ -306,7 +308,7 @@ bool BulletCheetah::save_state(ArchiveWriter& out) const {
 
 void BulletCheetah::load_state(const ArchiveReader& in) {
   // read everything before changing anything, so a bad archive leaves the env as it was
-  mujoco::EpisodeGuard episode = episode_;
+  EpisodeGuard episode = episode_;
   episode.load(in);
   Rng rng;
   in.get_rng("rng", rng);
@@ -354,7 +356,7 @@ double BulletCheetah::reward(double x_before, double x_after, std::span<const fl
 }
 
 void BulletCheetah::set_state(std::span<const double> qpos, std::span<const double> qvel) {
-  if (!episode_.running()) throw EnvUsageError(episode_.env_id() + ": set_state() needs a running episode");
+  episode_.check_running("set_state()");
   episode_.check_size("qpos", qpos.size(), kNq);
   episode_.check_size("qvel", qvel.size(), kNq);
   std::copy(qpos.begin(), qpos.end(), start_qpos_.begin());

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "../mujoco/cheetah_task.h"
-#include "../mujoco/episode.h"
+#include "xplore/episode_guard.h"
 #include "xplore/env.h"
 #include "xplore/params.h"
 #include "xplore/rng.h"
@@ -86,7 +86,7 @@ class BulletCheetah : public Env {
   EnvSpec spec_;
   std::unique_ptr<World> world_;
   Rng rng_{0};
-  mujoco::EpisodeGuard episode_;
+  EpisodeGuard episode_;
   std::array<double, kNq> start_qpos_{}, start_qvel_{};
   std::vector<float> actions_;  // the clipped actions since start_*: the replay log
 };

@@ -32,7 +32,7 @@ CartPole::CartPole(Config config) : config_(config) {
 }
 
 void CartPole::reset(std::optional<std::uint64_t> seed, std::span<float> observation) {
-  check_observation_size(observation, 4, episode_.env_name());
+  episode_.check_size("observation buffer", observation.size(), 4);
   reseed(rng_, seed);
   // start: every state component ~ U(-0.05, 0.05)
   x_ = uniform_double(rng_, -0.05, 0.05);
@@ -44,10 +44,9 @@ void CartPole::reset(std::optional<std::uint64_t> seed, std::span<float> observa
 }
 
 StepResult CartPole::step(std::span<const float> action, std::span<float> observation) {
-  episode_.check_step(action, 1);
-  check_observation_size(observation, 4, episode_.env_name());
+  episode_.check_step(action, 1, observation, 4);
   if (!spec_.action.contains(action)) {
-    throw EnvUsageError(episode_.env_name() + ": action must be 0 (push left) or 1 (push right), found " +
+    throw EnvUsageError(episode_.env_id() + ": action must be 0 (push left) or 1 (push right), found " +
                         std::to_string(action[0]));
   }
   const double force = action[0] == 1.0f ? kForce : -kForce;
@@ -71,13 +70,13 @@ StepResult CartPole::step(std::span<const float> action, std::span<float> observ
   // one point for every step, the one that ends the episode included (Gym's rule)
   r.reward = 1.0f;
   r.truncated = episode_.count_step(config_.max_episode_steps);
-  episode_.finish_if(r.terminated || r.truncated);
+  episode_.end_if(r.terminated || r.truncated);
   write_observation(observation);
   return r;
 }
 
 void CartPole::set_state(double x, double x_dot, double theta, double theta_dot) {
-  if (!episode_.running()) throw EnvUsageError(episode_.env_name() + ": set_state() needs a running episode");
+  episode_.check_running("set_state()");
   x_ = x;
   x_dot_ = x_dot;
   theta_ = theta;

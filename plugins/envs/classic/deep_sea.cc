@@ -60,7 +60,7 @@ int DeepSea::right_action(int row, int column) const {
 }
 
 void DeepSea::reset(std::optional<std::uint64_t> seed, std::span<float> observation) {
-  check_observation_size(observation, spec_.observation.dim(), episode_.env_name());
+  episode_.check_size("observation buffer", observation.size(), spec_.observation.dim());
   reseed(rng_, seed);
   row_ = 0;
   column_ = 0;
@@ -70,10 +70,9 @@ void DeepSea::reset(std::optional<std::uint64_t> seed, std::span<float> observat
 }
 
 StepResult DeepSea::step(std::span<const float> action, std::span<float> observation) {
-  episode_.check_step(action, 1);
-  check_observation_size(observation, spec_.observation.dim(), episode_.env_name());
+  episode_.check_step(action, 1, observation, spec_.observation.dim());
   if (!spec_.action.contains(action)) {
-    throw EnvUsageError(episode_.env_name() + ": action must be 0 or 1 (Discrete(2)), found " +
+    throw EnvUsageError(episode_.env_id() + ": action must be 0 or 1 (Discrete(2)), found " +
                         std::to_string(action[0]));
   }
   const int n = config_.size;
@@ -105,7 +104,7 @@ StepResult DeepSea::step(std::span<const float> action, std::span<float> observa
   r.terminated = row_ >= n;
   r.truncated = false;
   r.is_success = reached_goal_ ? 1.0f : 0.0f;
-  episode_.finish_if(r.terminated);
+  episode_.end_if(r.terminated);
   write_observation(observation);
   return r;
 }

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "episode.h"
+#include "env_state.h"
 #include "xplore/env.h"
 #include "xplore/params.h"
 #include "xplore/rng.h"

@@ -30,7 +30,7 @@ MountainCarContinuous::MountainCarContinuous(Config config) : config_(config) {
 }
 
 void MountainCarContinuous::reset(std::optional<std::uint64_t> seed, std::span<float> observation) {
-  check_observation_size(observation, 2, episode_.env_name());
+  episode_.check_size("observation buffer", observation.size(), 2);
   reseed(rng_, seed);
   // start: position ~ U(-0.6, -0.4), at rest
   position_ = uniform_double(rng_, -0.6, -0.4);
@@ -40,9 +40,8 @@ void MountainCarContinuous::reset(std::optional<std::uint64_t> seed, std::span<f
 }
 
 StepResult MountainCarContinuous::step(std::span<const float> action, std::span<float> observation) {
-  episode_.check_step(action, 1);
-  check_finite(action, episode_.env_name());
-  check_observation_size(observation, 2, episode_.env_name());
+  episode_.check_step(action, 1, observation, 2);
+  episode_.check_finite(action);
 
   // Gymnasium's arithmetic, step for step, under NumPy 2's rules for scalars (NEP 50: a
   // Python float meeting a float32 takes float32). Its state is float64 right after reset
@@ -87,13 +86,13 @@ StepResult MountainCarContinuous::step(std::span<const float> action, std::span<
   r.reward = static_cast<float>(reward);
   r.truncated = episode_.count_step(config_.max_episode_steps);
   r.is_success = r.terminated ? 1.0f : 0.0f;
-  episode_.finish_if(r.terminated || r.truncated);
+  episode_.end_if(r.terminated || r.truncated);
   write_observation(observation);
   return r;
 }
 
 void MountainCarContinuous::set_state(double position, double velocity) {
-  if (!episode_.running()) throw EnvUsageError(episode_.env_name() + ": set_state() needs a running episode");
+  episode_.check_running("set_state()");
   position_ = std::clamp(position, kMinPosition, kMaxPosition);
   velocity_ = std::clamp(velocity, -kMaxSpeed, kMaxSpeed);
 }

@@ -6,7 +6,7 @@
 #include <optional>
 #include <span>
 
-#include "episode.h"
+#include "env_state.h"
 #include "xplore/env.h"
 #include "xplore/params.h"
 #include "xplore/rng.h"

@@ -37,7 +37,7 @@ double Pendulum::normalize_angle(double x) {
 }
 
 void Pendulum::reset(std::optional<std::uint64_t> seed, std::span<float> observation) {
-  check_observation_size(observation, 3, episode_.env_name());
+  episode_.check_size("observation buffer", observation.size(), 3);
   reseed(rng_, seed);
   // start: theta ~ U(-pi, pi), theta_dot ~ U(-1, 1)
   theta_ = uniform_double(rng_, -std::numbers::pi, std::numbers::pi);
@@ -47,9 +47,8 @@ void Pendulum::reset(std::optional<std::uint64_t> seed, std::span<float> observa
 }
 
 StepResult Pendulum::step(std::span<const float> action, std::span<float> observation) {
-  episode_.check_step(action, 1);
-  check_finite(action, episode_.env_name());
-  check_observation_size(observation, 3, episode_.env_name());
+  episode_.check_step(action, 1, observation, 3);
+  episode_.check_finite(action);
 
   const double torque = std::clamp(static_cast<double>(action[0]), -kMaxTorque, kMaxTorque);
 
@@ -68,13 +67,13 @@ StepResult Pendulum::step(std::span<const float> action, std::span<float> observ
   r.reward = static_cast<float>(-cost);
   r.terminated = false;
   r.truncated = episode_.count_step(config_.max_episode_steps);
-  episode_.finish_if(r.truncated);
+  episode_.end_if(r.truncated);
   write_observation(observation);
   return r;
 }
 
 void Pendulum::set_state(double theta, double theta_dot) {
-  if (!episode_.running()) throw EnvUsageError(episode_.env_name() + ": set_state() needs a running episode");
+  episode_.check_running("set_state()");
   theta_ = theta;
   theta_dot_ = std::clamp(theta_dot, -kMaxSpeed, kMaxSpeed);
 }

@@ -30,7 +30,7 @@ EnvConfig env_config_from(const Params& p) {
 
 GameEnv::GameEnv(std::string id, std::unique_ptr<Game> game, EnvConfig config, std::span<const Action> actions)
     : id_(std::move(id)), game_(std::move(game)), config_(config), actions_(actions.begin(), actions.end()),
-      grid_(game_->channels()) {
+      grid_(game_->channels()), episode_(id_) {
   if (!(config_.sticky_action_prob >= 0.0 && config_.sticky_action_prob <= 1.0)) {
     throw ParamError("sticky_action_prob", "sticky_action_prob must lie in [0, 1], found " +
                                                std::to_string(config_.sticky_action_prob));
@@ -46,37 +46,18 @@ GameEnv::GameEnv(std::string id, std::unique_ptr<Game> game, EnvConfig config, s
   spec_.observation_shape = {kSize, kSize, channels};
 }
 
-void GameEnv::check_observation(std::span<float> observation) const {
-  if (observation.size() != spec_.observation.dim()) {
-    throw EnvUsageError(id_ + ": observation buffer has the wrong size; expected " +
-                        std::to_string(spec_.observation.dim()) + " float(s), found " +
-                        std::to_string(observation.size()));
-  }
-}
-
 void GameEnv::reset(std::optional<std::uint64_t> seed, std::span<float> observation) {
-  check_observation(observation);
+  episode_.check_size("observation buffer", observation.size(), spec_.observation.dim());
   // Gymnasium's rule: an explicit seed restarts the stream, none continues it
   if (seed) rng_ = Rng(*seed);
   last_action_ = noop;
   game_->reset(rng_);
-  running_ = true;
-  ever_started_ = true;
-  steps_ = 0;
+  episode_.begin();
   write_observation(observation);
 }
 
 StepResult GameEnv::step(std::span<const float> action, std::span<float> observation) {
-  if (!running_) {
-    throw EnvUsageError(id_ + ": step() called " +
-                        (ever_started_ ? std::string("after the episode ended; call reset() first")
-                                       : std::string("before reset()")));
-  }
-  if (action.size() != 1) {
-    throw EnvUsageError(id_ + ": action has the wrong size; expected 1 float(s), found " +
-                        std::to_string(action.size()));
-  }
-  check_observation(observation);
+  episode_.check_step(action, 1, observation, spec_.observation.dim());
   if (!spec_.action.contains(action)) {
     throw EnvUsageError(id_ + ": action must be an integer in [0, " + std::to_string(actions_.size() - 1) +
                         "] (" + spec_.action.describe() + "), found " + std::to_string(action[0]));
@@ -87,12 +68,11 @@ StepResult GameEnv::step(std::span<const float> action, std::span<float> observa
   last_action_ = chosen;
 
   const Outcome o = game_->step(chosen, rng_);
-  ++steps_;
   StepResult r;
   r.reward = static_cast<float>(o.reward);
   r.terminated = o.terminal;
-  r.truncated = steps_ >= config_.max_episode_steps;
-  if (r.terminated || r.truncated) running_ = false;
+  r.truncated = episode_.count_step(config_.max_episode_steps);
+  episode_.end_if(r.terminated || r.truncated);
   write_observation(observation);
   return r;
 }
@@ -104,12 +84,10 @@ void GameEnv::write_observation(std::span<float> observation) {
 }
 
 bool GameEnv::save_state(ArchiveWriter& out) const {
-  out.put_string("id", id_);
+  episode_.save(out);
   out.put_rng("rng", rng_);
-  const std::uint64_t episode[5] = {running_, ever_started_, static_cast<std::uint64_t>(steps_),
-                                    static_cast<std::uint64_t>(last_action_),
-                                    static_cast<std::uint64_t>(game_->channels())};
-  out.put_u64s("episode", episode);
+  out.put_u64("last_action", static_cast<std::uint64_t>(last_action_));
+  out.put_u64("channels", static_cast<std::uint64_t>(game_->channels()));
   StateWriter w;
   game_->save(w);
   out.put_u64("game_words", w.words().size());
@@ -118,11 +96,11 @@ bool GameEnv::save_state(ArchiveWriter& out) const {
 }
 
 void GameEnv::load_state(const ArchiveReader& in) {
-  const std::string saved_id = in.get_string("id");
-  if (saved_id != id_) throw ArchiveError(id_ + ": the saved state is a state of " + saved_id + ", not of this env");
-  std::uint64_t episode[5];
-  in.get_u64s("episode", episode);
-  if (episode[4] != static_cast<std::uint64_t>(game_->channels()) || episode[3] >= kNumActions) {
+  // read everything before changing anything, so a bad archive leaves the env as it was
+  EpisodeGuard episode = episode_;
+  episode.load(in);
+  const std::uint64_t last_action = in.get_u64("last_action");
+  if (in.get_u64("channels") != static_cast<std::uint64_t>(game_->channels()) || last_action >= kNumActions) {
     throw ArchiveError(id_ + ": the saved state is not a state of this game");
   }
   std::vector<std::uint64_t> words(in.get_u64("game_words"));
@@ -131,10 +109,8 @@ void GameEnv::load_state(const ArchiveReader& in) {
   game_->load(reader);
   if (!reader.done()) throw ArchiveError(id_ + ": saved game state is longer than expected");
   in.get_rng("rng", rng_);
-  running_ = episode[0] != 0;
-  ever_started_ = episode[1] != 0;
-  steps_ = static_cast<int>(episode[2]);
-  last_action_ = static_cast<Action>(episode[3]);
+  episode_ = std::move(episode);
+  last_action_ = static_cast<Action>(last_action);
 }
 
 bool GameEnv::render(int width, int height, Frame& frame) {

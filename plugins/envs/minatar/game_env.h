@@ -14,6 +14,7 @@
 
 #include "xplore/archive.h"
 #include "xplore/env.h"
+#include "xplore/episode_guard.h"
 #include "xplore/params.h"
 #include "xplore/rng.h"
 
@@ -163,11 +164,10 @@ class GameEnv : public Env {
   // The action the last step actually played (after stickiness); noop after reset.
   Action last_action() const { return last_action_; }
   // Steps taken in the current episode.
-  int steps() const { return steps_; }
+  int steps() const { return episode_.steps(); }
 
  private:
   void write_observation(std::span<float> observation);
-  void check_observation(std::span<float> observation) const;
 
   std::string id_;
   std::unique_ptr<Game> game_;
@@ -177,9 +177,7 @@ class GameEnv : public Env {
   Grid grid_;
   Rng rng_{0};
   Action last_action_ = noop;
-  bool running_ = false;
-  bool ever_started_ = false;
-  int steps_ = 0;
+  EpisodeGuard episode_;
 };
 
 }  // namespace xplore::minatar

@@ -156,6 +156,7 @@ void Fetch::reset(std::optional<std::uint64_t> seed, std::span<float> observatio
 
 StepResult Fetch::step(std::span<const float> action, std::span<float> observation) {
   episode_.check_step(action, kActionDim, observation, kFlatDim);
+  episode_.check_finite(action);
   const mjModel* m = sim_.model();
   mjData* d = sim_.data();
 
@@ -188,6 +189,7 @@ StepResult Fetch::step(std::span<const float> action, std::span<float> observati
   r.reward = compute_reward(achieved, desired);
   r.is_success = distance(achieved, desired) < config_.distance_threshold ? 1.0f : 0.0f;
   r.truncated = episode_.count_step(config_.max_episode_steps);
+  episode_.end_if(r.truncated);
   return r;
 }
 

@@ -10,7 +10,7 @@
 #include <span>
 #include <string>
 
-#include "episode.h"
+#include "xplore/episode_guard.h"
 #include "scene_renderer.h"
 #include "sim.h"
 #include "xplore/env.h"

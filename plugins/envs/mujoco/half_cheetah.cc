@@ -77,6 +77,7 @@ void HalfCheetah::reset(std::optional<std::uint64_t> seed, std::span<float> obse
 
 StepResult HalfCheetah::step(std::span<const float> action, std::span<float> observation) {
   episode_.check_step(action, kActionDim, observation, observation_dim_);
+  episode_.check_finite(action);
   const mjModel* m = sim_.model();
   mjData* d = sim_.data();
 
@@ -93,6 +94,7 @@ StepResult HalfCheetah::step(std::span<const float> action, std::span<float> obs
   StepResult r;
   r.reward = static_cast<float>(reward(x_before, x(), a));
   r.truncated = episode_.count_step(config_.max_episode_steps);
+  episode_.end_if(r.truncated);
   write_observation(observation);
   return r;
 }
@@ -139,7 +141,7 @@ double HalfCheetah::reward(double x_before, double x_after, std::span<const floa
 }
 
 void HalfCheetah::set_state(std::span<const double> qpos, std::span<const double> qvel) {
-  if (!episode_.running()) throw EnvUsageError(episode_.env_id() + ": set_state() needs a running episode");
+  episode_.check_running("set_state()");
   const mjModel* m = sim_.model();
   episode_.check_size("qpos", qpos.size(), static_cast<std::size_t>(m->nq));
   episode_.check_size("qvel", qvel.size(), static_cast<std::size_t>(m->nv));

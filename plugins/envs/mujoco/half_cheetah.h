@@ -12,7 +12,7 @@
 #include <string>
 
 #include "cheetah_task.h"
-#include "episode.h"
+#include "xplore/episode_guard.h"
 #include "scene_renderer.h"
 #include "sim.h"
 #include "xplore/env.h"
