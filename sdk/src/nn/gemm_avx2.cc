@@ -28,6 +28,7 @@ constexpr Index kNr = 2 * kLanes;              // columns of c per kernel call: 
 constexpr Index kKc = 256;                     // k per pass, as gemm_avx512.cc's (the same sums)
 constexpr Index kMc = 40 * kMr;                // rows per pass over B's panels: their packed A (240 KiB) stays in L2
 constexpr Index kMinRowsToPackB = 4 * kMr;      // row blocks a packed panel of B must serve to pay for itself
+constexpr Index kPackBFromBytes = 16 * 1024;   // a panel of B spanning less stays in L1 unpacked
 constexpr double kMinMacsPerThread = 1 << 20;  // a thread's least work: about 10 us
 
 Index round_up(Index x, Index to) { return (x + to - 1) / to * to; }
@@ -289,8 +290,11 @@ struct RowRanges {
         continue;
       }
       // a panel of B goes through every row block of the range: packed first where there
-      // are enough blocks to pay for the copy
-      const bool pack = i_end - i_begin >= kMinRowsToPackB;
+      // are enough blocks to pay for the copy and the panel's kc rows lie far enough
+      // apart to contend for L1's sets; a panel spanning less (a 32-unit layer's 4 KiB)
+      // stays in L1 as it is, and copying it again for every 240 rows took a tenth of a
+      // small network's update (perf record of the quickstart's QXplore)
+      const bool pack = i_end - i_begin >= kMinRowsToPackB && kc * b->ld * Index{sizeof(float)} > kPackBFromBytes;
       for (Index j = 0; j < b->n; j += kNr) {
         const float* bj = b->data + k0 * b->ld + j;
         Index ldb = b->ld;
