@@ -60,6 +60,13 @@ add_compile_options(-ffp-contract=off -fno-math-errno)
 include(sdk/cmake/XploreHelpers.cmake)
 
 enable_testing()
+# the libFuzzer targets before everything: their build (a clang project of its own, one
+# compiler at a time beside the main build's jobs) is the longest single step, and ninja
+# starts ready steps in the order build.ninja lists them; listed last, it ran alone for
+# its final 80 s while the other core idled
+if(XPLORE_BUILD_TESTS)
+  add_subdirectory(tests/fuzz)
+endif()
 add_subdirectory(sdk)
 add_subdirectory(kernel)
 add_subdirectory(plugins)

@@ -66,22 +66,26 @@ set_tests_properties(learning.minatar_breakout_ddqn PROPERTIES LABELS learning T
 # half): on a 13 x 13 DeepSea with bsuite's per-cell action mapping, at the same dueling
 # double DQN, epsilon schedule per env step and budget of 30000 env steps (2308 episodes,
 # against the ~2^13 = 8192 that dithering needs), the final greedy evaluation collects the
-# +1 in >= 6 of 10 seeds with QXplore, >= 4 of 5 with RND, and in <= 1 of 5 with
+# +1 in >= 4 of 7 seeds with QXplore, >= 3 of 4 with RND, and in <= 1 of 3 with
 # epsilon-greedy. Measured over seeds 1..30 (qxplore, epsilon-greedy) and 1..20 (rnd):
 # 26/30, 20/20, 4/30 with Eigen's AVX2 kernel; with the SDK's own AVX2 kernel (issue 18:
 # the same arithmetic in another order, so other trajectories) QXplore's is 23/30 (seeds 4,
-# 5, 10, 11, 13, 22 and 28 never find it), the same rate within the noise of 30 seeds, and
-# seeds 1..10 give 7. QXplore's bar is over 10 seeds because at a rate near 0.8 a bar of 4
-# of 5 fails one build in four on the luck of its bits alone. About 90 s of CPU for the three.
+# 5, 10, 11, 13, 22 and 28 never find it), the same rate within the noise of 30 seeds:
+# seeds 1..7 give 5, RND's 1..4 give 4 and epsilon-greedy's 1..3 give 0. Each bar fails a
+# build on the luck of its bits alone with a chance of about 5% at those rates (QXplore at
+# 0.77: P(<= 3 of 7) = 0.054; RND at 0.95: P(<= 2 of 4) = 0.014; epsilon-greedy at 0.13:
+# P(>= 2 of 3) = 0.046). The bars were 6 of 10, 4 of 5 and <= 1 of 5 (the same chances
+# within a point, 0.057, 0.023 and 0.13) until 2026-12-24, cut to seven, four and three
+# seeds to spend 74 CPU-s less (the suite's 30 minutes); about 185 s of CPU for the three.
 add_test(NAME learning.deep_sea_qxplore
   COMMAND ${seeds} $<TARGET_FILE:xplore> ${PROJECT_SOURCE_DIR}/experiments/deep_sea/deep_sea_qxplore.toml
-          ${CMAKE_CURRENT_BINARY_DIR}/deep_sea_qxplore 1,2,3,4,5,6,7,8,9,10 0.9 6 10)
+          ${CMAKE_CURRENT_BINARY_DIR}/deep_sea_qxplore 1,2,3,4,5,6,7 0.9 4 7)
 set_tests_properties(learning.deep_sea_qxplore PROPERTIES LABELS learning TIMEOUT 900)
 add_test(NAME learning.deep_sea_rnd
   COMMAND ${seeds} $<TARGET_FILE:xplore> ${PROJECT_SOURCE_DIR}/experiments/deep_sea/deep_sea_rnd.toml
-          ${CMAKE_CURRENT_BINARY_DIR}/deep_sea_rnd 1,2,3,4,5 0.9 4 5)
+          ${CMAKE_CURRENT_BINARY_DIR}/deep_sea_rnd 1,2,3,4 0.9 3 4)
 set_tests_properties(learning.deep_sea_rnd PROPERTIES LABELS learning TIMEOUT 900)
 add_test(NAME learning.deep_sea_epsilon_greedy
   COMMAND ${seeds} $<TARGET_FILE:xplore> ${PROJECT_SOURCE_DIR}/experiments/deep_sea/deep_sea_epsilon_greedy.toml
-          ${CMAKE_CURRENT_BINARY_DIR}/deep_sea_epsilon_greedy 1,2,3,4,5 0.9 0 1)
+          ${CMAKE_CURRENT_BINARY_DIR}/deep_sea_epsilon_greedy 1,2,3 0.9 0 1)
 set_tests_properties(learning.deep_sea_epsilon_greedy PROPERTIES LABELS learning TIMEOUT 900)
