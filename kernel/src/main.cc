@@ -102,7 +102,10 @@ const CLI::App* reached(const CLI::App& app) {
 // typed, the nearest name the command has, and where its help is.
 int unknown_argument(const CLI::App& app, const CLI::App& cmd, const std::string& arg) {
   const std::string name = &cmd == &app ? "xplore" : "xplore " + cmd.get_name();
-  if (&cmd == &app) {
+  if (&cmd == &app && arg.rfind("-", 0) == 0) {
+    std::fprintf(stderr, "xplore: unknown option %s (a command's options go after it: xplore COMMAND --help)\n",
+                 arg.substr(0, arg.find('=')).c_str());
+  } else if (&cmd == &app) {
     std::vector<std::string> commands;
     for (const CLI::App* sub : app.get_subcommands({})) commands.push_back(sub->get_name());
     std::fprintf(stderr, "xplore: unknown command '%s'%s\n", arg.c_str(), did_you_mean(arg, commands).c_str());
@@ -119,8 +122,9 @@ int unknown_argument(const CLI::App& app, const CLI::App& cmd, const std::string
 // Any other usage error: the command, CLI11's word for what was wrong, and the help.
 int usage_error(const CLI::App& app, const std::string& what) {
   const CLI::App& cmd = *reached(app);
-  const auto extras = cmd.remaining();
-  if (!extras.empty()) return unknown_argument(app, cmd, extras.front());
+  // the unknown argument, where the command or (typed before it) the app itself kept it
+  for (const CLI::App* at = &cmd; at; at = at->get_parent())
+    if (const auto extras = at->remaining(); !extras.empty()) return unknown_argument(app, *at, extras.front());
   const std::string name = &cmd == &app ? "xplore" : "xplore " + cmd.get_name();
   std::fprintf(stderr, "%s: %s\nrun '%s --help' for its arguments and options\n", name.c_str(), what.c_str(), name.c_str());
   return kExitUsage;

@@ -35,6 +35,9 @@ TEST(CliCommandLine, a_mistyped_command_names_the_nearest_one) {
   const auto far = run("frobnicate");
   EXPECT_EQ(far.exit_code, 2) << far.output;
   EXPECT_TRUE(has(far, "xplore: unknown command 'frobnicate'\n")) << far.output;
+  const auto before = run("--plugin-path /tmp run m.toml");
+  EXPECT_EQ(before.exit_code, 2) << before.output;
+  EXPECT_TRUE(has(before, "xplore: unknown option --plugin-path (a command's options go after it")) << before.output;
 }
 
 TEST(CliCommandLine, each_command_has_its_own_help) {
