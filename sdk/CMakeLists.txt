@@ -6,6 +6,7 @@ add_library(xplore_sdk SHARED
   src/batch.cc
   src/episode_guard.cc
   src/explorer.cc
+  src/metrics.cc
   src/params.cc
   src/plugin.cc
   src/replay.cc

@@ -760,10 +760,12 @@ TEST(DdqnImage, DenseCheckpointsWithoutATrunkEntryStillLoad) {
     for (const char* key : {"square_avg", "grad_avg", "momentum"}) out.put_floats(key, r.get_float_vector(key));
   }
   stripped.put_u64("updates", full.get_u64("updates"));
-  stripped.put_doubles("average_sums", full.get_double_vector("average_sums"));
-  std::uint64_t counts[2];
-  full.get_u64s("average_counts", counts);
-  stripped.put_u64s("average_counts", counts);
+  for (const char* average : {"loss", "q_mean"}) {
+    const ArchiveReader r = full.scope(average);
+    ArchiveWriter out = stripped.scope(average);
+    for (const char* key : {"sum", "sum_sq", "max"}) out.put_f64(key, r.get_f64(key));
+    out.put_u64("count", r.get_u64("count"));
+  }
   const ArchiveReader old = ArchiveReader::from(stripped);
   ASSERT_FALSE(old.has("trunk"));
 

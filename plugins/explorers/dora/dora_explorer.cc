@@ -287,11 +287,9 @@ void DoraExplorer::make_batch(std::span<ReplayBuffer* const> streams, Batch& bat
   for (std::size_t i = 0; i < rows; ++i) {
     const double b = bonus_from_logit(logits[i], config_.beta);
     reward[i] += static_cast<float>(b);
-    bonus_sum_ += b;
-    bonus_max_ = std::max(bonus_max_, b);
-    e_sum_ += sigmoid(logits[i]);
+    bonus_stats_.add(b);
+    e_.add(sigmoid(logits[i]));
   }
-  bonus_count_ += rows;
 }
 
 void DoraExplorer::update(std::span<ReplayBuffer* const> streams) {
@@ -319,28 +317,24 @@ void DoraExplorer::update(std::span<ReplayBuffer* const> streams) {
     const double z = logits[r], y = target_[r];
     loss += y * softplus(-z) + (1.0 - y) * softplus(z);
     grad_[r] = static_cast<float>((sigmoid(z) - y) / static_cast<double>(rows));
-    target_sum_ += y;
+    target_mean_.add(y);
   }
   e_net_.zero_grad();
   e_net_.backward(grad_.data());
   adam_.step(e_net_.params(), e_net_.grads());
   e_target_.soft_update_from(e_net_, static_cast<float>(config_.tau));
-  loss_sum_ += loss / static_cast<double>(rows);
-  ++loss_count_;
-  train_rows_ += rows;
+  loss_.add(loss / static_cast<double>(rows));
 }
 
 void DoraExplorer::report(Metrics& out) {
-  const double rows = static_cast<double>(bonus_count_);
-  out.add("bonus_mean", bonus_count_ ? bonus_sum_ / rows : 0.0);
-  out.add("bonus_max", bonus_max_);
-  out.add("e_mean", bonus_count_ ? e_sum_ / rows : 0.0);
-  out.add("e_loss", loss_count_ ? loss_sum_ / static_cast<double>(loss_count_) : 0.0);
-  out.add("e_target_mean", train_rows_ ? target_sum_ / static_cast<double>(train_rows_) : 0.0);
+  out.add("bonus_mean", bonus_stats_.mean());
+  out.add("bonus_max", bonus_stats_.max());
+  out.add("e_mean", e_.mean());
+  out.add("e_loss", loss_.mean());
+  out.add("e_target_mean", target_mean_.mean());
   out.add("memory_size", static_cast<double>(memory_.size()));
   noise_.report(out);
-  bonus_sum_ = bonus_max_ = e_sum_ = loss_sum_ = target_sum_ = 0.0;
-  bonus_count_ = loss_count_ = train_rows_ = 0;
+  for (RunningAverage* a : {&bonus_stats_, &e_, &loss_, &target_mean_}) a->reset();
 }
 
 void DoraExplorer::save(ArchiveWriter& out) const {
@@ -357,10 +351,10 @@ void DoraExplorer::save(ArchiveWriter& out) const {
   out.put_floats("pending_next_obs", pending_next_obs_);
   out.put_rng("sample_rng", sample_rng_);
   out.put_rng("train_rng", train_rng_);
-  const double sums[5] = {bonus_sum_, bonus_max_, e_sum_, loss_sum_, target_sum_};
-  const std::uint64_t counts[3] = {bonus_count_, loss_count_, train_rows_};
-  out.put_doubles("window_sums", sums);
-  out.put_u64s("window_counts", counts);
+  bonus_stats_.save(out, "bonus");
+  e_.save(out, "e");
+  loss_.save(out, "e_loss");
+  target_mean_.save(out, "e_target_mean");
 }
 
 void DoraExplorer::load(const ArchiveReader& in) {
@@ -380,18 +374,10 @@ void DoraExplorer::load(const ArchiveReader& in) {
   in.get_floats("pending_next_obs", pending_next_obs_);
   in.get_rng("sample_rng", sample_rng_);
   in.get_rng("train_rng", train_rng_);
-  double sums[5];
-  std::uint64_t counts[3];
-  in.get_doubles("window_sums", sums);
-  in.get_u64s("window_counts", counts);
-  bonus_sum_ = sums[0];
-  bonus_max_ = sums[1];
-  e_sum_ = sums[2];
-  loss_sum_ = sums[3];
-  target_sum_ = sums[4];
-  bonus_count_ = counts[0];
-  loss_count_ = counts[1];
-  train_rows_ = counts[2];
+  bonus_stats_.load(in, "bonus");
+  e_.load(in, "e");
+  loss_.load(in, "e_loss");
+  target_mean_.load(in, "e_target_mean");
 }
 
 }  // namespace xplore::dora

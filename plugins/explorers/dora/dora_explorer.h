@@ -110,8 +110,7 @@ class DoraExplorer : public Explorer {
   std::vector<float> obs_rows_, act_rows_, next_obs_rows_, next_act_rows_, terminal_rows_;
   std::vector<float> input_, next_input_, target_, grad_, values_;
   // statistics since the last report
-  double bonus_sum_ = 0, bonus_max_ = 0, e_sum_ = 0, loss_sum_ = 0, target_sum_ = 0;
-  std::uint64_t bonus_count_ = 0, loss_count_ = 0, train_rows_ = 0;
+  RunningAverage bonus_stats_, e_, loss_, target_mean_;  // between reports (target_mean_: E's training targets)
 };
 
 }  // namespace xplore::dora

@@ -12,6 +12,5 @@ xplore_add_plugin(qxplore SOURCES
   value_td.cc
   aux_net.cc
   encode.cc
-  episode_stats.cc
-  window_stats.cc)
+  episode_stats.cc)
 xplore_add_conformance_tests(qxplore)

@@ -98,7 +98,7 @@ void QXplore::make_two_policy_batches(std::span<ReplayBuffer* const> streams, Ba
 
   // r_x from Q's current networks (before Q's update, as in Algorithm 1), in place of r
   intrinsic_->compute(qx_batch_, rx_);
-  rx_stats_.add(rx_.data(), rx_.size());
+  rx_stats_.add(rx_);
   const float scale = static_cast<float>(config_.rx_scale);
   auto reward = qx_batch_.reward();
   for (std::size_t i = 0; i < reward.size(); ++i) reward[i] = scale * rx_[i];
@@ -112,7 +112,7 @@ void QXplore::make_single_policy_batch(std::span<ReplayBuffer* const> streams, B
   sample_uniform(*streams[0], sample_rng_, batch);
   // r_x from V before its step, then V learns the extrinsic reward, then r is shaped
   intrinsic_->compute(batch, rx_);
-  rx_stats_.add(rx_.data(), rx_.size());
+  rx_stats_.add(rx_);
   intrinsic_->train(batch, batch);
   const float scale = static_cast<float>(config_.rx_scale);
   auto reward = batch.reward();

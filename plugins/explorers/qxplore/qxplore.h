@@ -13,7 +13,7 @@
 #include "config.h"
 #include "episode_stats.h"
 #include "intrinsic.h"
-#include "window_stats.h"
+#include "xplore/metrics.h"
 #include "xplore/explorer.h"
 
 namespace xplore::qxplore {
@@ -78,7 +78,7 @@ class QXplore final : public Explorer {
   Batch qx_batch_;
   bool qx_batch_ready_ = false;
   std::vector<float> rx_;
-  WindowStats rx_stats_;
+  RunningAverage rx_stats_;
   std::uint64_t qx_updates_ = 0;
 };
 

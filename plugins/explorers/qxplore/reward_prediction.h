@@ -7,7 +7,7 @@
 #include "aux_net.h"
 #include "encode.h"
 #include "intrinsic.h"
-#include "window_stats.h"
+#include "xplore/metrics.h"
 #include "xplore/env.h"
 
 namespace xplore::qxplore {
@@ -32,7 +32,7 @@ class RewardPredictionError final : public IntrinsicReward {
  private:
   ActionEncoder encoder_;
   AuxNet predictor_;
-  WindowStats loss_;
+  RunningAverage loss_;
   std::vector<float> input_;  // rows x (obs + encoded action)
 };
 

@@ -3,7 +3,7 @@
 #pragma once
 
 #include "intrinsic.h"
-#include "window_stats.h"
+#include "xplore/metrics.h"
 #include "xplore/bonus/rnd.h"
 #include "xplore/env.h"
 
@@ -30,7 +30,7 @@ class RndError final : public IntrinsicReward {
 
  private:
   bonus::RndBonus rnd_;
-  WindowStats loss_;
+  RunningAverage loss_;
 };
 
 }  // namespace xplore::qxplore

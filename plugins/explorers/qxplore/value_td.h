@@ -6,7 +6,7 @@
 
 #include "aux_net.h"
 #include "intrinsic.h"
-#include "window_stats.h"
+#include "xplore/metrics.h"
 #include "xplore/env.h"
 
 namespace xplore::qxplore {
@@ -37,7 +37,7 @@ class ValueTdError final : public IntrinsicReward {
   AuxConfig config_;
   bool signed_;
   AuxNet value_;
-  WindowStats loss_, value_mean_;
+  RunningAverage loss_, value_mean_;
   std::vector<float> target_;  // rows
 };
 

@@ -108,32 +108,29 @@ void RndExplorer::make_batch(std::span<ReplayBuffer* const> streams, Batch& batc
   const auto beta = static_cast<float>(config_.beta);
   auto reward = batch.reward();
   for (std::size_t i = 0; i < rows; ++i) {
-    error_sum_ += bonus_[i];
+    error_.add(bonus_[i]);
     bonus_[i] = known ? bonus_[i] / scale : 0.0f;
     reward[i] += beta * bonus_[i];
-    bonus_sum_ += bonus_[i];
-    bonus_max_ = std::max(bonus_max_, static_cast<double>(bonus_[i]));
+    bonus_stats_.add(bonus_[i]);
   }
-  bonus_count_ += rows;
 }
 
 void RndExplorer::update(std::span<ReplayBuffer* const> streams) {
   if (streams.empty() || streams[0] == nullptr) throw std::invalid_argument("rnd-v1: no replay stream");
   sample_uniform(*streams[0], train_rng_, train_batch_);
-  loss_sum_ += rnd_.train(train_batch_.next_obs_data(), train_batch_.size());
-  ++loss_count_;
+  loss_.add(rnd_.train(train_batch_.next_obs_data(), train_batch_.size()));
 }
 
 void RndExplorer::report(Metrics& out) {
-  const double rows = static_cast<double>(bonus_count_);
-  out.add("bonus_mean", bonus_count_ ? bonus_sum_ / rows : 0.0);
-  out.add("bonus_max", bonus_max_);
-  out.add("error_mean", bonus_count_ ? error_sum_ / rows : 0.0);
-  out.add("predictor_loss", loss_count_ ? loss_sum_ / static_cast<double>(loss_count_) : 0.0);
+  out.add("bonus_mean", bonus_stats_.mean());
+  out.add("bonus_max", bonus_stats_.max());
+  out.add("error_mean", error_.mean());
+  out.add("predictor_loss", loss_.mean());
   out.add("intrinsic_return_std", return_scale_.stddev());
   noise_.report(out);
-  bonus_sum_ = bonus_max_ = error_sum_ = loss_sum_ = 0.0;
-  bonus_count_ = loss_count_ = 0;
+  bonus_stats_.reset();
+  error_.reset();
+  loss_.reset();
 }
 
 void RndExplorer::save(ArchiveWriter& out) const {
@@ -143,10 +140,9 @@ void RndExplorer::save(ArchiveWriter& out) const {
   return_scale_.save(out, "return_scale");
   out.put_rng("sample_rng", sample_rng_);
   out.put_rng("train_rng", train_rng_);
-  const double sums[4] = {bonus_sum_, bonus_max_, error_sum_, loss_sum_};
-  const std::uint64_t counts[2] = {bonus_count_, loss_count_};
-  out.put_doubles("window_sums", sums);
-  out.put_u64s("window_counts", counts);
+  bonus_stats_.save(out, "bonus");
+  error_.save(out, "error");
+  loss_.save(out, "loss");
 }
 
 void RndExplorer::load(const ArchiveReader& in) {
@@ -155,16 +151,9 @@ void RndExplorer::load(const ArchiveReader& in) {
   return_scale_.load(in, "return_scale");
   in.get_rng("sample_rng", sample_rng_);
   in.get_rng("train_rng", train_rng_);
-  double sums[4];
-  std::uint64_t counts[2];
-  in.get_doubles("window_sums", sums);
-  in.get_u64s("window_counts", counts);
-  bonus_sum_ = sums[0];
-  bonus_max_ = sums[1];
-  error_sum_ = sums[2];
-  loss_sum_ = sums[3];
-  bonus_count_ = counts[0];
-  loss_count_ = counts[1];
+  bonus_stats_.load(in, "bonus");
+  error_.load(in, "error");
+  loss_.load(in, "loss");
 }
 
 }  // namespace xplore::rnd

@@ -63,8 +63,7 @@ class RndExplorer : public Explorer {
   Batch train_batch_;
   std::vector<float> bonus_;  // scratch, one per learner batch row
   // statistics since the last report
-  double bonus_sum_ = 0, bonus_max_ = 0, error_sum_ = 0, loss_sum_ = 0;
-  std::uint64_t bonus_count_ = 0, loss_count_ = 0;
+  RunningAverage bonus_stats_, error_, loss_;  // between reports
 };
 
 }  // namespace xplore::rnd

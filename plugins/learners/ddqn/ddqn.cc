@@ -48,11 +48,6 @@ int argmax(const float* q, int n) {
   return best;
 }
 
-// Mean of an average, NaN when nothing was added since the last reset.
-double mean_or_nan(const RunningAverage& a) {
-  return a.count() ? a.mean() : std::numeric_limits<double>::quiet_NaN();
-}
-
 }  // namespace
 
 // ---- parameters ---------------------------------------------------------------------
@@ -323,8 +318,8 @@ void Ddqn::td_error(const Batch& batch, std::span<float> out) {
 // ---- reporting and checkpoints ------------------------------------------------------
 
 void Ddqn::report(Metrics& out) {
-  out.add("loss", mean_or_nan(loss_));
-  out.add("q_mean", mean_or_nan(q_mean_));
+  out.add("loss", loss_.mean_or_nan());
+  out.add("q_mean", q_mean_.mean_or_nan());
   loss_.reset();
   q_mean_.reset();
 }
@@ -338,11 +333,8 @@ void Ddqn::save(ArchiveWriter& out) const {
   for (int i = 0; i < online_.num_groups(); ++i)
     optimizers_[static_cast<std::size_t>(i)].save(out, std::string("optimizer_state/") + online_.group_name(i));
   out.put_u64("updates", updates_);
-  const double sums[2] = {loss_.sum(), q_mean_.sum()};
-  const std::uint64_t counts[2] = {static_cast<std::uint64_t>(loss_.count()),
-                                   static_cast<std::uint64_t>(q_mean_.count())};
-  out.put_doubles("average_sums", sums);
-  out.put_u64s("average_counts", counts);
+  loss_.save(out, "loss");
+  q_mean_.save(out, "q_mean");
 }
 
 void Ddqn::load(const ArchiveReader& in) {
@@ -370,12 +362,8 @@ void Ddqn::load(const ArchiveReader& in) {
   for (int i = 0; i < online_.num_groups(); ++i)
     optimizers_[static_cast<std::size_t>(i)].load(in, std::string("optimizer_state/") + online_.group_name(i));
   updates_ = in.get_u64("updates");
-  double sums[2];
-  std::uint64_t counts[2];
-  in.get_doubles("average_sums", sums);
-  in.get_u64s("average_counts", counts);
-  loss_.restore(sums[0], static_cast<long>(counts[0]));
-  q_mean_.restore(sums[1], static_cast<long>(counts[1]));
+  loss_.load(in, "loss");
+  q_mean_.load(in, "q_mean");
 }
 
 }  // namespace xplore::ddqn

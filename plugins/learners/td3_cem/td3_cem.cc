@@ -43,10 +43,6 @@ void check_spec(const EnvSpec& spec) {
 
 }  // namespace
 
-double Td3Cem::Average::mean() const {
-  return count ? sum / static_cast<double>(count) : std::numeric_limits<double>::quiet_NaN();
-}
-
 // ---- parameters ---------------------------------------------------------------------
 
 ParamSchema make_schema() {
@@ -380,12 +376,12 @@ void Td3Cem::td_error(const Batch& batch, std::span<float> out) {
 // ---- reporting and checkpoints ------------------------------------------------------
 
 void Td3Cem::report(Metrics& out) {
-  out.add("critic_loss", critic_loss_.mean());
-  out.add("q_mean", q_mean_.mean());
-  if (config_.policy == PolicyKind::actor) out.add("actor_loss", actor_loss_.mean());
-  critic_loss_ = {};
-  q_mean_ = {};
-  actor_loss_ = {};
+  out.add("critic_loss", critic_loss_.mean_or_nan());
+  out.add("q_mean", q_mean_.mean_or_nan());
+  if (config_.policy == PolicyKind::actor) out.add("actor_loss", actor_loss_.mean_or_nan());
+  critic_loss_.reset();
+  q_mean_.reset();
+  actor_loss_.reset();
 }
 
 void Td3Cem::save(ArchiveWriter& out) const {
@@ -406,10 +402,9 @@ void Td3Cem::save(ArchiveWriter& out) const {
   out.put_rng("rng_target_cem", target_cem_rng_);
   out.put_rng("rng_td_cem", td_cem_rng_);
   out.put_rng("rng_noise", noise_rng_);
-  const double sums[3] = {critic_loss_.sum, q_mean_.sum, actor_loss_.sum};
-  const std::uint64_t counts[3] = {critic_loss_.count, q_mean_.count, actor_loss_.count};
-  out.put_doubles("average_sums", sums);
-  out.put_u64s("average_counts", counts);
+  critic_loss_.save(out, "critic_loss");
+  q_mean_.save(out, "q_mean");
+  actor_loss_.save(out, "actor_loss");
 }
 
 void Td3Cem::load(const ArchiveReader& in) {
@@ -433,13 +428,9 @@ void Td3Cem::load(const ArchiveReader& in) {
   in.get_rng("rng_target_cem", target_cem_rng_);
   in.get_rng("rng_td_cem", td_cem_rng_);
   in.get_rng("rng_noise", noise_rng_);
-  double sums[3];
-  std::uint64_t counts[3];
-  in.get_doubles("average_sums", sums);
-  in.get_u64s("average_counts", counts);
-  critic_loss_ = {sums[0], counts[0]};
-  q_mean_ = {sums[1], counts[1]};
-  actor_loss_ = {sums[2], counts[2]};
+  critic_loss_.load(in, "critic_loss");
+  q_mean_.load(in, "q_mean");
+  actor_loss_.load(in, "actor_loss");
 }
 
 }  // namespace xplore::td3_cem

@@ -90,14 +90,6 @@ class Td3Cem final : public Learner {
   void to_normalised(const float* env, float* normalised) const;
 
  private:
-  // A sum and a count that survive checkpoints (RunningAverage hides its state).
-  struct Average {
-    double sum = 0;
-    std::uint64_t count = 0;
-    void add(double x) { sum += x; ++count; }
-    double mean() const;
-  };
-
   void check_batch(const Batch& batch, const char* what) const;
   void reserve_rows(int rows);
   // Writes [obs, action] rows for the critics from separate obs and action buffers.
@@ -129,7 +121,7 @@ class Td3Cem final : public Learner {
 
   Rng act_cem_rng_, target_cem_rng_, td_cem_rng_, noise_rng_;
   std::uint64_t updates_ = 0;
-  Average critic_loss_, q_mean_, actor_loss_;
+  RunningAverage critic_loss_, q_mean_, actor_loss_;  // between reports
 
   // what the CEM score function reads: the network and the states of the current call
   nn::Mlp* score_net_ = nullptr;

@@ -2,9 +2,14 @@
 // Named scalars that components report at evaluation time (losses, bonus statistics).
 #pragma once
 
+#include <cstdint>
+#include <span>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
+
+#include "xplore/archive.h"
 
 namespace xplore {
 
@@ -20,20 +25,30 @@ class Metrics {
   std::vector<std::pair<std::string, double>> values_;
 };
 
-// Mean of a scalar since the last reset; for losses averaged between reports.
+// The mean, population std and max of a scalar since the last reset: a loss, a bonus or
+// any value averaged between two reports (every component's one kind of running average),
+// saved in a checkpoint by name.
 class RunningAverage {
  public:
-  void add(double x) { sum_ += x; ++count_; }
-  double mean() const { return count_ ? sum_ / static_cast<double>(count_) : 0.0; }
-  long count() const { return count_; }
+  void add(double x);
+  void add(std::span<const float> x);
+  std::uint64_t count() const { return count_; }
   double sum() const { return sum_; }
-  void reset() { sum_ = 0; count_ = 0; }
-  // Puts back a saved sum and count (checkpoints).
-  void restore(double sum, long count) { sum_ = sum; count_ = count; }
+  // 0 when empty
+  double mean() const;
+  // NaN when empty, for a value that is not there to report (a loss before any update)
+  double mean_or_nan() const;
+  double stddev() const;  // 0 when empty
+  double max() const { return count_ ? max_ : 0.0; }
+  void reset() { *this = RunningAverage{}; }
+
+  // Writes the sums under "name/" (sum, sum_sq, max, count); load restores them.
+  void save(ArchiveWriter& out, std::string_view name) const;
+  void load(const ArchiveReader& in, std::string_view name);
 
  private:
-  double sum_ = 0;
-  long count_ = 0;
+  double sum_ = 0, sum_sq_ = 0, max_ = 0;
+  std::uint64_t count_ = 0;
 };
 
 }  // namespace xplore
