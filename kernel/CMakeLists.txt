@@ -38,9 +38,13 @@ target_compile_definitions(xplore_kernel PRIVATE XPLORE_PLUGIN_INSTALL_DIR="${XP
 target_link_libraries(xplore_kernel PUBLIC xplore_sdk xplore_conformance tomlplusplus::tomlplusplus Boost::headers ${CMAKE_DL_LIBS} Threads::Threads
   PNG::PNG GIF::GIF PkgConfig::nettle)
 
-# the command line is CLI11's (Debian's libcli11-dev, header-only)
+# the command line is CLI11's (Debian's libcli11-dev, header-only); `xplore new` writes
+# plugin projects from kernel/templates, built in
 find_package(CLI11 CONFIG REQUIRED)
-add_executable(xplore src/main.cc src/commands.cc)
+include(cmake/embed_templates.cmake)
+xplore_embed_templates(${CMAKE_CURRENT_SOURCE_DIR}/templates ${CMAKE_CURRENT_BINARY_DIR}/plugin_templates.cc)
+add_executable(xplore src/main.cc src/commands.cc src/new_plugin.cc ${CMAKE_CURRENT_BINARY_DIR}/plugin_templates.cc)
+target_include_directories(xplore PRIVATE src)
 add_executable(xplore::xplore ALIAS xplore)
 target_link_libraries(xplore PRIVATE xplore_kernel CLI11::CLI11)
 set_target_properties(xplore PROPERTIES EXPORT_NAME xplore)

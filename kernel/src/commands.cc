@@ -14,6 +14,7 @@
 #include "experiment.h"
 #include "loader.h"
 #include "manifest.h"
+#include "new_plugin.h"
 #include "plot.h"
 #include "provenance.h"
 #include "report.h"
@@ -442,6 +443,33 @@ int cmd_check(const CheckArgs& a) {
 
 int cmd_version() {
   std::printf("%s", provenance_text().c_str());
+  return 0;
+}
+
+int cmd_new(const NewArgs& a) {
+  const fs::path dir = a.dir.empty() ? fs::path(a.name) : fs::path(a.dir);
+  std::vector<fs::path> files;
+  try {
+    files = write_plugin_project(a.kind, a.name, dir);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "xplore new: %s\n", e.what());
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "xplore new: %s\n", e.what());
+    return kExitFailure;
+  }
+  std::printf("%s plugin %s (%s) -> %s\n", a.kind.c_str(), a.name.c_str(), new_component_id(a.kind, a.name).c_str(),
+              dir.c_str());
+  for (const auto& f : files) std::printf("  %s\n", f.c_str());
+  // an installed kernel knows the prefix its SDK is in; a build tree's has none to offer
+  const fs::path prefix = fs::read_symlink("/proc/self/exe").parent_path().parent_path();
+  const bool installed = fs::exists(prefix / "lib" / "cmake" / "xplore") || fs::exists(prefix / "lib64" / "cmake" / "xplore") ||
+                         fs::exists(prefix / "share" / "xplore" / "cmake");
+  const std::string prefix_arg = installed ? prefix.string() : "PREFIX (where `cmake --install build --prefix PREFIX` put the SDK)";
+  std::printf("\nnext:\n  cmake -S %s -B %s/build -DCMAKE_PREFIX_PATH=%s\n  cmake --build %s/build\n"
+              "  xplore check %s/build/xplore_%s.so\n  xplore run %s/%s.toml --plugin-path %s/build\n",
+              dir.c_str(), dir.c_str(), prefix_arg.c_str(), dir.c_str(), dir.c_str(), a.name.c_str(), dir.c_str(),
+              a.name.c_str(), dir.c_str());
   return 0;
 }
 

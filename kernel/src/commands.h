@@ -84,4 +84,11 @@ int cmd_check(const CheckArgs& a);
 
 int cmd_version();
 
+struct NewArgs {
+  std::string kind;  // env, explorer or learner
+  std::string name;
+  std::string dir;   // default: ./NAME
+};
+int cmd_new(const NewArgs& a);
+
 }  // namespace xplore::kernel

@@ -276,6 +276,14 @@ int main(int argc, char** argv) {
   add_plugin_options(*check_cmd, check.plugins);
   check_cmd->allow_extras();  // the --gtest_* flags, checked below
 
+  NewArgs made;
+  auto* new_cmd = app.add_subcommand(
+      "new", "write a complete out-of-tree plugin project (CMake, a source that passes xplore check as it is, a "
+             "README, a manifest that runs it) to build against the installed SDK");
+  new_cmd->add_option("KIND", made.kind, "what the plugin offers")->check(CLI::IsMember({"env", "explorer", "learner"}))->required();
+  new_cmd->add_option("NAME", made.name, "the plugin's name, a lower-case identifier (its .so: xplore_NAME.so)")->required();
+  new_cmd->add_option("DIR", made.dir, "the project's folder, new or empty (default: ./NAME)");
+
   app.add_subcommand("version", "print the kernel and SDK versions, the build and the machine");
 
   try {
@@ -315,5 +323,6 @@ int main(int argc, char** argv) {
   if (*render_cmd) return cmd_render(render);
   if (*plugins_cmd) return cmd_plugins(plugins);
   if (*check_cmd) return cmd_check(check);
+  if (*new_cmd) return cmd_new(made);
   return cmd_version();
 }

@@ -56,7 +56,7 @@ TEST(CliCommandLine, each_command_has_its_own_help) {
   EXPECT_FALSE(has(sweep_help, "run-one")) << "the internal command is shown: " << sweep_help.output;
   const auto overview = run("--help");
   EXPECT_EQ(overview.exit_code, 0) << overview.output;
-  for (const char* command : {"run", "resume", "sweep", "plot", "table", "report", "render", "plugins", "check", "version"})
+  for (const char* command : {"run", "resume", "sweep", "plot", "table", "report", "render", "plugins", "check", "new", "version"})
     EXPECT_TRUE(has(overview, std::string("\n  ") + command + " ")) << command << " missing from " << overview.output;
   const auto bare = run("");
   EXPECT_EQ(bare.exit_code, 2) << bare.output;
