@@ -134,187 +134,239 @@ void activate_rows(Activation act, float* y, Index rows, Index width, Index ld) 
 
 }  // namespace
 
-Mlp::Mlp(std::vector<int> sizes, Activation hidden, Activation output)
-    : sizes_(std::move(sizes)), hidden_(hidden), output_(output) {
-  if (sizes_.size() < 2)
+struct Mlp::ChunkScratch {
+  // forward_grouped's scratch of one thread: a chunk's inputs and layer outputs, one
+  // feature per row (features x chunk rows)
+  std::vector<float> rows_t, a, b, dot;
+  std::vector<float> slice;      // per thread, one slice's first-layer outputs
+  std::vector<std::ptrdiff_t> slice_starts;
+  std::vector<float> group_pre;  // the chunk's groups' shared first-layer part
+  // this thread's copy of this call's weights, made ready for its products: W0's group
+  // part (transposed, in gemm_ws) and, with several chunks, each layer's packed panels
+  std::vector<float> gemm_ws;
+  std::vector<std::vector<float>> panels;
+  bool prepared = false;
+};
+
+// What the public header leaves out: the layout, the buffers and the scratch.
+struct Mlp::Impl {
+  std::vector<int> sizes_;
+  Activation hidden_ = Activation::relu, output_ = Activation::identity;
+  std::vector<float> params_, grads_;
+  std::vector<std::size_t> w_offset_, b_offset_;
+  int threads_ = 1;
+  int rows_ = -1;                          // rows of the last forward; -1 before any
+  std::vector<std::vector<float>> acts_;   // acts_[0] = input copy, acts_[l+1] = layer l out
+  std::vector<float> delta_, delta_next_;  // backward scratch
+  std::vector<float> dw_t_;                // backward: a narrow layer's dW^T
+  std::vector<ChunkScratch> chunk_scratch_;  // forward_grouped: one per thread
+  std::vector<float> infer_out_;             // forward_grouped result
+  std::vector<float> gemm_ws_;               // transposed weights for the matrix products
+};
+
+Mlp::Mlp() : impl_(std::make_unique<Impl>()) {}
+Mlp::Mlp(const Mlp& other) : impl_(std::make_unique<Impl>(*other.impl_)) {}
+Mlp& Mlp::operator=(const Mlp& other) {
+  if (this != &other) impl_ = std::make_unique<Impl>(*other.impl_);
+  return *this;
+}
+Mlp::Mlp(Mlp&& other) noexcept = default;
+Mlp& Mlp::operator=(Mlp&& other) noexcept = default;
+Mlp::~Mlp() = default;
+
+int Mlp::input_dim() const { return impl_->sizes_.front(); }
+int Mlp::output_dim() const { return impl_->sizes_.back(); }
+const std::vector<int>& Mlp::sizes() const { return impl_->sizes_; }
+std::size_t Mlp::num_params() const { return impl_->params_.size(); }
+std::span<float> Mlp::params() { return impl_->params_; }
+std::span<const float> Mlp::params() const { return impl_->params_; }
+std::span<float> Mlp::grads() { return impl_->grads_; }
+std::span<const float> Mlp::grads() const { return impl_->grads_; }
+int Mlp::threads() const { return impl_->threads_; }
+
+Mlp::Mlp(std::vector<int> sizes, Activation hidden, Activation output) : impl_(std::make_unique<Impl>()) {
+  impl_->sizes_ = std::move(sizes);
+  impl_->hidden_ = hidden;
+  impl_->output_ = output;
+  if (impl_->sizes_.size() < 2)
     throw std::invalid_argument("Mlp: expected at least an input and an output size, got " +
-                                std::to_string(sizes_.size()) + " sizes");
-  for (int s : sizes_)
+                                std::to_string(impl_->sizes_.size()) + " sizes");
+  for (int s : impl_->sizes_)
     if (s <= 0)
       throw std::invalid_argument("Mlp: layer sizes must be positive, got " +
-                                  shape_text(sizes_u64(sizes_)));
+                                  shape_text(sizes_u64(impl_->sizes_)));
 
   // lay out W0, b0, W1, b1, ... in one buffer
-  const std::size_t layers = sizes_.size() - 1;
-  w_offset_.resize(layers);
-  b_offset_.resize(layers);
+  const std::size_t layers = impl_->sizes_.size() - 1;
+  impl_->w_offset_.resize(layers);
+  impl_->b_offset_.resize(layers);
   std::size_t offset = 0;
   for (std::size_t l = 0; l < layers; ++l) {
-    const auto in = static_cast<std::size_t>(sizes_[l]);
-    const auto out = static_cast<std::size_t>(sizes_[l + 1]);
-    w_offset_[l] = offset;
+    const auto in = static_cast<std::size_t>(impl_->sizes_[l]);
+    const auto out = static_cast<std::size_t>(impl_->sizes_[l + 1]);
+    impl_->w_offset_[l] = offset;
     offset += out * in;
-    b_offset_[l] = offset;
+    impl_->b_offset_[l] = offset;
     offset += out;
   }
-  params_.assign(offset, 0.0f);
-  grads_.assign(offset, 0.0f);
-  acts_.resize(layers + 1);
+  impl_->params_.assign(offset, 0.0f);
+  impl_->grads_.assign(offset, 0.0f);
+  impl_->acts_.resize(layers + 1);
 }
 
 void Mlp::init(Rng& rng) {
-  for (std::size_t l = 0; l + 1 < sizes_.size(); ++l) {
-    const float bound = 1.0f / std::sqrt(static_cast<float>(sizes_[l]));
+  for (std::size_t l = 0; l + 1 < impl_->sizes_.size(); ++l) {
+    const float bound = 1.0f / std::sqrt(static_cast<float>(impl_->sizes_[l]));
     for (float& w : weight(static_cast<int>(l))) w = rng.uniform(-bound, bound);
     for (float& b : bias(static_cast<int>(l))) b = rng.uniform(-bound, bound);
   }
 }
 
 std::span<float> Mlp::weight(int layer) {
-  if (layer < 0 || layer + 1 >= static_cast<int>(sizes_.size()))
+  if (layer < 0 || layer + 1 >= static_cast<int>(impl_->sizes_.size()))
     throw std::out_of_range("Mlp::weight: no layer " + std::to_string(layer));
-  const auto n = static_cast<std::size_t>(sizes_[layer]) * sizes_[layer + 1];
-  return {params_.data() + w_offset_[layer], n};
+  const auto n = static_cast<std::size_t>(impl_->sizes_[layer]) * impl_->sizes_[layer + 1];
+  return {impl_->params_.data() + impl_->w_offset_[layer], n};
 }
 
 std::span<float> Mlp::bias(int layer) {
-  if (layer < 0 || layer + 1 >= static_cast<int>(sizes_.size()))
+  if (layer < 0 || layer + 1 >= static_cast<int>(impl_->sizes_.size()))
     throw std::out_of_range("Mlp::bias: no layer " + std::to_string(layer));
-  return {params_.data() + b_offset_[layer], static_cast<std::size_t>(sizes_[layer + 1])};
+  return {impl_->params_.data() + impl_->b_offset_[layer], static_cast<std::size_t>(impl_->sizes_[layer + 1])};
 }
 
 Index Mlp::values_ld(int l) const {
   // hidden layers only: the input copy and the output stay as the caller's rows
-  const int layers = static_cast<int>(sizes_.size()) - 1;
-  const Index width = sizes_[static_cast<std::size_t>(l)];
+  const int layers = static_cast<int>(impl_->sizes_.size()) - 1;
+  const Index width = impl_->sizes_[static_cast<std::size_t>(l)];
   return l == 0 || l == layers ? width : padded_ld(width);
 }
 
 std::span<const float> Mlp::forward(const float* x, int rows) {
-  if (sizes_.empty()) throw std::logic_error("Mlp::forward: the network has no layers");
+  if (impl_->sizes_.empty()) throw std::logic_error("Mlp::forward: the network has no layers");
   if (rows < 0) throw std::invalid_argument("Mlp::forward: negative row count");
-  const int layers = static_cast<int>(sizes_.size()) - 1;
-  rows_ = rows;
+  const int layers = static_cast<int>(impl_->sizes_.size()) - 1;
+  impl_->rows_ = rows;
 
   // keep a copy of the input: the first layer's weight gradient needs it
-  const std::size_t in_values = static_cast<std::size_t>(rows) * sizes_[0];
-  grow(acts_[0], in_values);
-  if (in_values) std::memcpy(acts_[0].data(), x, in_values * sizeof(float));
+  const std::size_t in_values = static_cast<std::size_t>(rows) * impl_->sizes_[0];
+  grow(impl_->acts_[0], in_values);
+  if (in_values) std::memcpy(impl_->acts_[0].data(), x, in_values * sizeof(float));
 
   for (int l = 0; l < layers; ++l) {
-    const Index in = sizes_[l], out = sizes_[l + 1];
+    const Index in = impl_->sizes_[l], out = impl_->sizes_[l + 1];
     const Index lda = values_ld(l), ldy = values_ld(l + 1);
-    grow(acts_[l + 1], static_cast<std::size_t>(rows) * ldy);
-    float* y = acts_[l + 1].data();
-    const float* w = params_.data() + w_offset_[l];
-    const float* b = params_.data() + b_offset_[l];
-    const Activation act = l + 1 == layers ? output_ : hidden_;
+    grow(impl_->acts_[l + 1], static_cast<std::size_t>(rows) * ldy);
+    float* y = impl_->acts_[l + 1].data();
+    const float* w = impl_->params_.data() + impl_->w_offset_[l];
+    const float* b = impl_->params_.data() + impl_->b_offset_[l];
+    const Activation act = l + 1 == layers ? impl_->output_ : impl_->hidden_;
     if (detail::is_gemv(rows, out, false, true, lda, in, ldy)) {
       fill_rows(y, rows, b, out, ldy);
-      gemm_add(rows, out, in, acts_[l].data(), lda, false, w, in, true, y, ldy, gemm_ws_);
+      gemm_add(rows, out, in, impl_->acts_[l].data(), lda, false, w, in, true, y, ldy, impl_->gemm_ws_);
       activate_rows(act, y, rows, out, ldy);
       continue;
     }
     // y = x W^T + b, the ReLU fused into the product's stores
-    const auto wt = detail::prepare_b(in, out, w, in, true, gemm_ws_, threads_);
+    const auto wt = detail::prepare_b(in, out, w, in, true, impl_->gemm_ws_, impl_->threads_);
     const detail::Epilogue e{.accumulate = false, .col_bias = b, .relu = act == Activation::relu};
-    detail::gemm(rows, acts_[l].data(), lda, false, wt, y, ldy, e, threads_);
+    detail::gemm(rows, impl_->acts_[l].data(), lda, false, wt, y, ldy, e, impl_->threads_);
     if (act != Activation::relu) activate_rows(act, y, rows, out, ldy);
   }
-  return {acts_[layers].data(), static_cast<std::size_t>(rows) * sizes_.back()};
+  return {impl_->acts_[layers].data(), static_cast<std::size_t>(rows) * impl_->sizes_.back()};
 }
 
 void Mlp::backward(const float* dy, float* dx) {
-  if (rows_ < 0) throw std::logic_error("Mlp::backward: no forward pass to go back through");
-  const int layers = static_cast<int>(sizes_.size()) - 1;
-  const Index rows = rows_;
+  if (impl_->rows_ < 0) throw std::logic_error("Mlp::backward: no forward pass to go back through");
+  const int layers = static_cast<int>(impl_->sizes_.size()) - 1;
+  const Index rows = impl_->rows_;
   if (rows == 0) return;
 
   Index widest = 0;
   for (int l = 1; l <= layers; ++l) widest = std::max(widest, values_ld(l));
-  grow(delta_, static_cast<std::size_t>(rows * widest));
-  grow(delta_next_, static_cast<std::size_t>(rows * widest));
+  grow(impl_->delta_, static_cast<std::size_t>(rows * widest));
+  grow(impl_->delta_next_, static_cast<std::size_t>(rows * widest));
 
   // delta = dL/d(pre-activation) of the last layer
-  const std::size_t out_values = static_cast<std::size_t>(rows) * sizes_.back();
-  std::memcpy(delta_.data(), dy, out_values * sizeof(float));
-  multiply_derivative(output_, delta_.data(), acts_[layers].data(), out_values);
+  const std::size_t out_values = static_cast<std::size_t>(rows) * impl_->sizes_.back();
+  std::memcpy(impl_->delta_.data(), dy, out_values * sizeof(float));
+  multiply_derivative(impl_->output_, impl_->delta_.data(), impl_->acts_[layers].data(), out_values);
 
   for (int l = layers - 1; l >= 0; --l) {
-    const Index in = sizes_[l], out = sizes_[l + 1];
+    const Index in = impl_->sizes_[l], out = impl_->sizes_[l + 1];
     const Index lda = values_ld(l), ldd = values_ld(l + 1);  // layer l's input; its delta
-    const float* a = acts_[l].data();
-    const float* w = params_.data() + w_offset_[l];
+    const float* a = impl_->acts_[l].data();
+    const float* w = impl_->params_.data() + impl_->w_offset_[l];
 
     // dW += delta^T a; db += column sums of delta
     add_weight_gradient(l, a);
-    float* db = grads_.data() + b_offset_[l];
+    float* db = impl_->grads_.data() + impl_->b_offset_[l];
     for (Index r = 0; r < rows; ++r) {
-      const float* d = delta_.data() + r * ldd;
+      const float* d = impl_->delta_.data() + r * ldd;
       for (Index o = 0; o < out; ++o) db[o] += d[o];
     }
 
     // delta of the layer below = (delta W) * f'(its output), rows lda apart like its output
     if (l > 0) {
       if (detail::is_gemv(rows, in, false, false, ldd, in, lda)) {
-        for (Index r = 0; r < rows; ++r) std::fill_n(delta_next_.data() + r * lda, in, 0.0f);
-        gemm_add(rows, in, out, delta_.data(), ldd, false, w, in, false, delta_next_.data(), lda, gemm_ws_);
-        multiply_derivative_rows(hidden_, delta_next_.data(), a, rows, in, lda);
+        for (Index r = 0; r < rows; ++r) std::fill_n(impl_->delta_next_.data() + r * lda, in, 0.0f);
+        gemm_add(rows, in, out, impl_->delta_.data(), ldd, false, w, in, false, impl_->delta_next_.data(), lda, impl_->gemm_ws_);
+        multiply_derivative_rows(impl_->hidden_, impl_->delta_next_.data(), a, rows, in, lda);
       } else {
         // ReLU's derivative is fused into the product's stores; the others follow it
-        const bool relu = hidden_ == Activation::relu;
+        const bool relu = impl_->hidden_ == Activation::relu;
         const detail::Epilogue e{.accumulate = false, .keep_positive = relu ? a : nullptr};
-        detail::gemm(rows, delta_.data(), ldd, false, detail::prepare_b(out, in, w, in, false, gemm_ws_),
-                     delta_next_.data(), lda, e, threads_);
-        if (!relu) multiply_derivative_rows(hidden_, delta_next_.data(), a, rows, in, lda);
+        detail::gemm(rows, impl_->delta_.data(), ldd, false, detail::prepare_b(out, in, w, in, false, impl_->gemm_ws_),
+                     impl_->delta_next_.data(), lda, e, impl_->threads_);
+        if (!relu) multiply_derivative_rows(impl_->hidden_, impl_->delta_next_.data(), a, rows, in, lda);
       }
-      std::swap(delta_, delta_next_);
+      std::swap(impl_->delta_, impl_->delta_next_);
     } else if (dx) {
       std::fill_n(dx, static_cast<std::size_t>(rows) * in, 0.0f);
-      gemm_add(rows, in, out, delta_.data(), ldd, false, w, in, false, dx, in, gemm_ws_, threads_);
+      gemm_add(rows, in, out, impl_->delta_.data(), ldd, false, w, in, false, dx, in, impl_->gemm_ws_, impl_->threads_);
     }
   }
 }
 
 void Mlp::add_weight_gradient(int l, const float* a) {
-  const Index rows = rows_, in = sizes_[l], out = sizes_[l + 1];
+  const Index rows = impl_->rows_, in = impl_->sizes_[l], out = impl_->sizes_[l + 1];
   const Index lda = values_ld(l), ldd = values_ld(l + 1);
-  float* dw = grads_.data() + w_offset_[l];
+  float* dw = impl_->grads_.data() + impl_->w_offset_[l];
   if (in >= kNarrowInput || out <= in) {
-    gemm_add(out, in, rows, delta_.data(), ldd, true, a, lda, false, dw, in, gemm_ws_, threads_);
+    gemm_add(out, in, rows, impl_->delta_.data(), ldd, true, a, lda, false, dw, in, impl_->gemm_ws_, impl_->threads_);
     return;
   }
   // a narrow input (the first layer's 23 of a critic) would fill a fraction of every
   // 32-column panel of dW: dW^T = a^T delta fills whole panels with the same chains of
   // products, added to dW after them rather than before (the same bits on zeroed grads)
-  grow(dw_t_, static_cast<std::size_t>(in) * out);
+  grow(impl_->dw_t_, static_cast<std::size_t>(in) * out);
   const detail::Epilogue e{.accumulate = false};
-  detail::gemm(in, a, lda, true, detail::prepare_b(rows, out, delta_.data(), ldd, false, gemm_ws_), dw_t_.data(), out,
-               e, threads_);
+  detail::gemm(in, a, lda, true, detail::prepare_b(rows, out, impl_->delta_.data(), ldd, false, impl_->gemm_ws_), impl_->dw_t_.data(), out,
+               e, impl_->threads_);
   for (Index o = 0; o < out; ++o)
-    for (Index i = 0; i < in; ++i) dw[o * in + i] += dw_t_[i * out + o];
+    for (Index i = 0; i < in; ++i) dw[o * in + i] += impl_->dw_t_[i * out + o];
 }
 
-void Mlp::zero_grad() { std::fill(grads_.begin(), grads_.end(), 0.0f); }
+void Mlp::zero_grad() { std::fill(impl_->grads_.begin(), impl_->grads_.end(), 0.0f); }
 
 void Mlp::set_threads(int threads) {
   if (threads < 1) throw std::invalid_argument("Mlp::set_threads: expected at least 1 thread, got " + std::to_string(threads));
-  threads_ = threads;
+  impl_->threads_ = threads;
 }
 
 std::span<const float> Mlp::forward_grouped(const float* group_x, int groups, int group_dim,
                                             const float* row_x, int rows_per_group) {
-  if (sizes_.empty()) throw std::logic_error("Mlp::forward_grouped: the network has no layers");
-  const int in = sizes_[0];
+  if (impl_->sizes_.empty()) throw std::logic_error("Mlp::forward_grouped: the network has no layers");
+  const int in = impl_->sizes_[0];
   if (groups < 0 || rows_per_group < 0 || group_dim < 0 || group_dim > in)
     throw std::invalid_argument(
         "Mlp::forward_grouped: expected 0 <= group_dim <= " + std::to_string(in) +
         " and non-negative counts, got group_dim " + std::to_string(group_dim));
-  const int layers = static_cast<int>(sizes_.size()) - 1;
+  const int layers = static_cast<int>(impl_->sizes_.size()) - 1;
   const int row_dim = in - group_dim;
   const Index rows = static_cast<Index>(groups) * rows_per_group;
-  grow(infer_out_, static_cast<std::size_t>(rows) * sizes_.back());
-  if (rows == 0) return {infer_out_.data(), 0};
+  grow(impl_->infer_out_, static_cast<std::size_t>(rows) * impl_->sizes_.back());
+  if (rows == 0) return {impl_->infer_out_.data(), 0};
 
   // The rows go through the network a chunk at a time, the chunks shared among the
   // threads (or, with one chunk, its slices and products are). With
@@ -325,16 +377,16 @@ std::span<const float> Mlp::forward_grouped(const float* group_x, int groups, in
   const Index chunk = std::min<Index>(rows, kGroupedChunk);
   const int chunks = static_cast<int>((rows + chunk - 1) / chunk);
   const bool packed = chunks > 1;
-  const int workers = std::min(threads_, chunks);
-  if (chunk_scratch_.size() < static_cast<std::size_t>(workers)) chunk_scratch_.resize(static_cast<std::size_t>(workers));
-  const int gemm_threads = workers == 1 ? threads_ : 1;
+  const int workers = std::min(impl_->threads_, chunks);
+  if (impl_->chunk_scratch_.size() < static_cast<std::size_t>(workers)) impl_->chunk_scratch_.resize(static_cast<std::size_t>(workers));
+  const int gemm_threads = workers == 1 ? impl_->threads_ : 1;
   // Every thread's scratch grows to this call's largest chunk before any runs: which thread
   // takes which chunk changes from call to call, and a warm call must not allocate
-  const Index h = sizes_[1], widest = *std::max_element(sizes_.begin() + 1, sizes_.end());
+  const Index h = impl_->sizes_[1], widest = *std::max_element(impl_->sizes_.begin() + 1, impl_->sizes_.end());
   const Index ld_max = chunk + kLdPad;  // padded_ld(n) <= n + kLdPad for every n <= chunk
   const Index groups_max = std::min<Index>(groups, (chunk + rows_per_group - 2) / rows_per_group + 1);
   for (int w = 0; w < workers; ++w) {
-    ChunkScratch& s = chunk_scratch_[static_cast<std::size_t>(w)];
+    ChunkScratch& s = impl_->chunk_scratch_[static_cast<std::size_t>(w)];
     s.prepared = false;
     grow(s.rows_t, static_cast<std::size_t>(row_dim * ld_max));
     grow(s.a, static_cast<std::size_t>(widest * ld_max));
@@ -346,17 +398,17 @@ std::span<const float> Mlp::forward_grouped(const float* group_x, int groups, in
     grow(s.gemm_ws, detail::prepared_b_floats(group_dim, h, true));
     s.panels.resize(static_cast<std::size_t>(layers));
     for (int l = 0; l < layers && packed; ++l)
-      grow(s.panels[static_cast<std::size_t>(l)], detail::prepared_a_floats(sizes_[l + 1], l == 0 ? row_dim : sizes_[l]));
+      grow(s.panels[static_cast<std::size_t>(l)], detail::prepared_a_floats(impl_->sizes_[l + 1], l == 0 ? row_dim : impl_->sizes_[l]));
   }
   auto run_chunk = [&](int c, int worker) {
-    ChunkScratch& s = chunk_scratch_[static_cast<std::size_t>(worker)];
+    ChunkScratch& s = impl_->chunk_scratch_[static_cast<std::size_t>(worker)];
     if (!s.prepared) {
       // W0's group part transposed for the groups' shared part, and the packed panels
-      detail::prepare_b(group_dim, h, params_.data() + w_offset_[0], in, true, s.gemm_ws);
+      detail::prepare_b(group_dim, h, impl_->params_.data() + impl_->w_offset_[0], in, true, s.gemm_ws);
       for (int l = 0; l < layers && packed; ++l) {
-        const Index lin = l == 0 ? row_dim : sizes_[l];
-        const float* w = params_.data() + w_offset_[l] + (l == 0 ? group_dim : 0);
-        detail::prepare_a(sizes_[l + 1], lin, w, sizes_[l], false, s.panels[static_cast<std::size_t>(l)]);
+        const Index lin = l == 0 ? row_dim : impl_->sizes_[l];
+        const float* w = impl_->params_.data() + impl_->w_offset_[l] + (l == 0 ? group_dim : 0);
+        detail::prepare_a(impl_->sizes_[l + 1], lin, w, impl_->sizes_[l], false, s.panels[static_cast<std::size_t>(l)]);
       }
       s.prepared = true;
     }
@@ -365,23 +417,23 @@ std::span<const float> Mlp::forward_grouped(const float* group_x, int groups, in
                   gemm_threads);
   };
   detail::parallel_for(workers, chunks, run_chunk);
-  return {infer_out_.data(), static_cast<std::size_t>(rows) * sizes_.back()};
+  return {impl_->infer_out_.data(), static_cast<std::size_t>(rows) * impl_->sizes_.back()};
 }
 
 void Mlp::forward_chunk(ChunkScratch& s, bool packed, const float* group_x, int group_dim, const float* row_x,
                         int rows_per_group, Index first, Index n, int gemm_threads) {
   // s's buffers are sized by forward_grouped for its largest chunk
-  const int layers = static_cast<int>(sizes_.size()) - 1;
-  const int row_dim = sizes_[0] - group_dim;
-  const Index h = sizes_[1];
+  const int layers = static_cast<int>(impl_->sizes_.size()) - 1;
+  const int row_dim = impl_->sizes_[0] - group_dim;
+  const Index h = impl_->sizes_[1];
 
   // the shared first-layer part of the groups the chunk's rows belong to, once per group:
   // group_pre = group_x W0[:, :group_dim]^T + b0 (with AVX-512 a group's row has the same
   // sums whichever chunk computes it, with however many other groups)
   const Index g_first = first / rows_per_group, g_count = (first + n - 1) / rows_per_group - g_first + 1;
-  const auto w0_group = detail::prepared_b_in(s.gemm_ws, group_dim, h, params_.data() + w_offset_[0], sizes_[0], true);
+  const auto w0_group = detail::prepared_b_in(s.gemm_ws, group_dim, h, impl_->params_.data() + impl_->w_offset_[0], impl_->sizes_[0], true);
   detail::gemm(g_count, group_x + g_first * group_dim, group_dim, false, w0_group, s.group_pre.data(), h,
-               detail::Epilogue{.accumulate = false, .col_bias = params_.data() + b_offset_[0]});
+               detail::Epilogue{.accumulate = false, .col_bias = impl_->params_.data() + impl_->b_offset_[0]});
   auto group_pre = [&](Index c) { return s.group_pre.data() + ((first + c) / rows_per_group - g_first) * h; };
   const Index ld = padded_ld(n);  // between feature rows
 
@@ -394,27 +446,27 @@ void Mlp::forward_chunk(ChunkScratch& s, bool packed, const float* group_x, int 
   // `out` (rows ld_out apart), with its activation, on `threads` threads
   auto product = [&](int l, const float* in, Index ld_in, float* out, Index ld_out, detail::Epilogue e, Index cols,
                      int threads) {
-    const Activation act = l + 1 == layers ? output_ : hidden_;
-    const Index k = l == 0 ? row_dim : sizes_[l];
+    const Activation act = l + 1 == layers ? impl_->output_ : impl_->hidden_;
+    const Index k = l == 0 ? row_dim : impl_->sizes_[l];
     e.relu = act == Activation::relu;
     const detail::PreparedB b{in, ld_in, false, k, cols};
     if (packed) {
-      detail::gemm(detail::prepared_a_in(s.panels[static_cast<std::size_t>(l)], sizes_[l + 1], k), b, out, ld_out, e,
+      detail::gemm(detail::prepared_a_in(s.panels[static_cast<std::size_t>(l)], impl_->sizes_[l + 1], k), b, out, ld_out, e,
                    threads);
     } else {
-      const float* w = params_.data() + w_offset_[l] + (l == 0 ? sizes_[0] - row_dim : 0);
-      detail::gemm(sizes_[l + 1], w, sizes_[l], false, b, out, ld_out, e, threads);
+      const float* w = impl_->params_.data() + impl_->w_offset_[l] + (l == 0 ? impl_->sizes_[0] - row_dim : 0);
+      detail::gemm(impl_->sizes_[l + 1], w, impl_->sizes_[l], false, b, out, ld_out, e, threads);
     }
-    if (act != Activation::relu && e.store_c) activate_rows(act, out, sizes_[l + 1], cols, ld_out);
+    if (act != Activation::relu && e.store_c) activate_rows(act, out, impl_->sizes_[l + 1], cols, ld_out);
   };
 
   // A last layer with one output (a critic's) on a ReLU or linear layer is folded into that
   // layer's stores: each candidate's value is summed as the layer's outputs are made, in one
   // chain over them in order (the sums of a product of its own, for up to 256 of them),
   // and those outputs are never stored
-  const Index out_dim = sizes_.back();
-  float* out_rows = infer_out_.data() + first * out_dim;
-  const bool fold = layers >= 3 && out_dim == 1 && (hidden_ == Activation::relu || hidden_ == Activation::identity);
+  const Index out_dim = impl_->sizes_.back();
+  float* out_rows = impl_->infer_out_.data() + first * out_dim;
+  const bool fold = layers >= 3 && out_dim == 1 && (impl_->hidden_ == Activation::relu || impl_->hidden_ == Activation::identity);
   // the sums go to a 64-byte aligned buffer of the thread's own, so threads summing
   // different chunks never write to one cache line (slices of one chunk can, where a group
   // ends inside a line)
@@ -422,7 +474,7 @@ void Mlp::forward_chunk(ChunkScratch& s, bool packed, const float* group_x, int 
   auto folded = [&](int l, detail::Epilogue e, Index c0, Index c1) {
     if (!fold || l != layers - 2) return e;
     std::fill(dot + c0, dot + c1, 0.0f);
-    e.dot_weights = params_.data() + w_offset_[layers - 1];
+    e.dot_weights = impl_->params_.data() + impl_->w_offset_[layers - 1];
     e.dot_out = dot + c0;
     e.store_c = false;
     return e;
@@ -457,7 +509,7 @@ void Mlp::forward_chunk(ChunkScratch& s, bool packed, const float* group_x, int 
       product(0, x0, ld, y0, ld0, detail::Epilogue{.accumulate = true}, c1 - c0, 1);
     }
     if (layers >= 2) {
-      const detail::Epilogue e{.accumulate = false, .row_bias = params_.data() + b_offset_[1]};
+      const detail::Epilogue e{.accumulate = false, .row_bias = impl_->params_.data() + impl_->b_offset_[1]};
       product(1, y0, ld0, s.b.data() + c0, ld, folded(1, e, c0, c1), c1 - c0, 1);
     }
   };
@@ -468,13 +520,13 @@ void Mlp::forward_chunk(ChunkScratch& s, bool packed, const float* group_x, int 
   for (int l = 2; l < layers - (fold ? 1 : 0); ++l) {
     float* in = y;
     y = y == s.a.data() ? s.b.data() : s.a.data();
-    const detail::Epilogue e{.accumulate = false, .row_bias = params_.data() + b_offset_[l]};
+    const detail::Epilogue e{.accumulate = false, .row_bias = impl_->params_.data() + impl_->b_offset_[l]};
     product(l, in, ld, y, ld, folded(l, e, 0, n), n, gemm_threads);
   }
   if (fold) {
-    const float b = params_.data()[b_offset_[layers - 1]];
+    const float b = impl_->params_.data()[impl_->b_offset_[layers - 1]];
     for (Index r = 0; r < n; ++r) out_rows[r] = dot[r] + b;
-    apply_activation(output_, {out_rows, static_cast<std::size_t>(n)});
+    apply_activation(impl_->output_, {out_rows, static_cast<std::size_t>(n)});
     return;
   }
 
@@ -484,37 +536,37 @@ void Mlp::forward_chunk(ChunkScratch& s, bool packed, const float* group_x, int 
 }
 
 void Mlp::copy_from(const Mlp& src) {
-  if (src.sizes_ != sizes_)
-    throw std::invalid_argument("Mlp::copy_from: shapes differ (" + shape_text(sizes_u64(sizes_)) +
-                                " vs " + shape_text(sizes_u64(src.sizes_)) + ")");
-  std::copy(src.params_.begin(), src.params_.end(), params_.begin());
+  if (src.impl_->sizes_ != impl_->sizes_)
+    throw std::invalid_argument("Mlp::copy_from: shapes differ (" + shape_text(sizes_u64(impl_->sizes_)) +
+                                " vs " + shape_text(sizes_u64(src.impl_->sizes_)) + ")");
+  std::copy(src.impl_->params_.begin(), src.impl_->params_.end(), impl_->params_.begin());
 }
 
 void Mlp::soft_update_from(const Mlp& src, float tau) {
-  if (src.sizes_ != sizes_)
+  if (src.impl_->sizes_ != impl_->sizes_)
     throw std::invalid_argument("Mlp::soft_update_from: shapes differ (" +
-                                shape_text(sizes_u64(sizes_)) + " vs " +
-                                shape_text(sizes_u64(src.sizes_)) + ")");
+                                shape_text(sizes_u64(impl_->sizes_)) + " vs " +
+                                shape_text(sizes_u64(src.impl_->sizes_)) + ")");
   const float keep = 1.0f - tau;
-  const float* from = src.params_.data();
-  float* to = params_.data();
-  for (std::size_t i = 0; i < params_.size(); ++i) to[i] = keep * to[i] + tau * from[i];
+  const float* from = src.impl_->params_.data();
+  float* to = impl_->params_.data();
+  for (std::size_t i = 0; i < impl_->params_.size(); ++i) to[i] = keep * to[i] + tau * from[i];
 }
 
 void Mlp::save(ArchiveWriter& out, std::string_view name) const {
   ArchiveWriter w = out.scope(name);
-  const std::vector<std::uint64_t> sizes = sizes_u64(sizes_);
+  const std::vector<std::uint64_t> sizes = sizes_u64(impl_->sizes_);
   w.put_u64("depth", sizes.size());
   w.put_u64s("sizes", sizes);
-  const std::uint64_t acts[2] = {static_cast<std::uint64_t>(hidden_),
-                                 static_cast<std::uint64_t>(output_)};
+  const std::uint64_t acts[2] = {static_cast<std::uint64_t>(impl_->hidden_),
+                                 static_cast<std::uint64_t>(impl_->output_)};
   w.put_u64s("activations", acts);
-  w.put_floats("params", params_);
+  w.put_floats("params", impl_->params_);
 }
 
 void Mlp::load(const ArchiveReader& in, std::string_view name) {
   const ArchiveReader r = in.scope(name);
-  const std::vector<std::uint64_t> mine = sizes_u64(sizes_);
+  const std::vector<std::uint64_t> mine = sizes_u64(impl_->sizes_);
 
   // the stored shape must be this network's shape
   std::vector<std::uint64_t> stored(r.get_u64("depth"));
@@ -527,15 +579,15 @@ void Mlp::load(const ArchiveReader& in, std::string_view name) {
                        " network, this network is " + shape_text(mine));
   std::uint64_t acts[2];
   r.get_u64s("activations", acts);
-  if (acts[0] != static_cast<std::uint64_t>(hidden_) ||
-      acts[1] != static_cast<std::uint64_t>(output_))
+  if (acts[0] != static_cast<std::uint64_t>(impl_->hidden_) ||
+      acts[1] != static_cast<std::uint64_t>(impl_->output_))
     throw ArchiveError("Mlp '" + std::string(name) +
                        "': checkpoint activations differ from this network's");
-  r.get_floats("params", params_);
+  r.get_floats("params", impl_->params_);
 
   // activations of an earlier forward no longer match the parameters
   zero_grad();
-  rows_ = -1;
+  impl_->rows_ = -1;
 }
 
 }  // namespace xplore::nn

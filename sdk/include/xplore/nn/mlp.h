@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <memory>
 #include <span>
 #include <string_view>
 #include <vector>
@@ -23,20 +24,27 @@ enum class Activation { identity, relu, tanh, sigmoid };
 // once warm, forward and backward allocate nothing.
 class Mlp {
  public:
-  Mlp() = default;
+  Mlp();
   Mlp(std::vector<int> sizes, Activation hidden, Activation output = Activation::identity);
+  // Copies are deep (parameters, gradients and scratch); a moved-from network may only be
+  // assigned to or destroyed.
+  Mlp(const Mlp& other);
+  Mlp& operator=(const Mlp& other);
+  Mlp(Mlp&& other) noexcept;
+  Mlp& operator=(Mlp&& other) noexcept;
+  ~Mlp();
 
   // Weights uniform in +-1/sqrt(fan_in) and biases likewise (PyTorch's Linear default).
   void init(Rng& rng);
 
-  int input_dim() const { return sizes_.front(); }
-  int output_dim() const { return sizes_.back(); }
-  const std::vector<int>& sizes() const { return sizes_; }
-  std::size_t num_params() const { return params_.size(); }
-  std::span<float> params() { return params_; }
-  std::span<const float> params() const { return params_; }
-  std::span<float> grads() { return grads_; }
-  std::span<const float> grads() const { return grads_; }
+  int input_dim() const;
+  int output_dim() const;
+  const std::vector<int>& sizes() const;
+  std::size_t num_params() const;
+  std::span<float> params();
+  std::span<const float> params() const;
+  std::span<float> grads();
+  std::span<const float> grads() const;
 
   // Layer l's weight matrix (sizes[l+1] rows of sizes[l], row-major) and bias, as views
   // into params().
@@ -58,7 +66,7 @@ class Mlp {
   // default). Results do not depend on it: each output value is computed by one thread in
   // one fixed order, whichever thread that is.
   void set_threads(int threads);
-  int threads() const { return threads_; }
+  int threads() const;
 
   // Inference for grouped inputs whose first `group_dim` features are shared by
   // `rows_per_group` consecutive rows (CEM: one state, many candidate actions). The
@@ -81,39 +89,20 @@ class Mlp {
   void load(const ArchiveReader& in, std::string_view name);
 
  private:
-  std::vector<int> sizes_;
-  Activation hidden_ = Activation::relu, output_ = Activation::identity;
-  std::vector<float> params_, grads_;
-  std::vector<std::size_t> w_offset_, b_offset_;
-  int threads_ = 1;
-  int rows_ = -1;                          // rows of the last forward; -1 before any
-  std::vector<std::vector<float>> acts_;   // acts_[0] = input copy, acts_[l+1] = layer l out
-  std::vector<float> delta_, delta_next_;  // backward scratch
-  std::vector<float> dw_t_;                // backward: a narrow layer's dW^T
-  // forward_grouped's scratch of one thread: a chunk's inputs and layer outputs, one
-  // feature per row (features x chunk rows)
-  struct ChunkScratch {
-    std::vector<float> rows_t, a, b, dot;
-    std::vector<float> slice;      // per thread, one slice's first-layer outputs
-    std::vector<std::ptrdiff_t> slice_starts;
-    std::vector<float> group_pre;  // the chunk's groups' shared first-layer part
-    // this thread's copy of this call's weights, made ready for its products: W0's group
-    // part (transposed, in gemm_ws) and, with several chunks, each layer's packed panels
-    std::vector<float> gemm_ws;
-    std::vector<std::vector<float>> panels;
-    bool prepared = false;
-  };
-  // floats between rows of layer l's values in acts_[l] (and of their delta)
+  // Everything else (layer offsets, activations, scratch buffers, the matrix products'
+  // prepared weights) lives in mlp.cc: tuning the kernels changes no byte of this class,
+  // so no plugin holding an Mlp needs rebuilding for it (sdk/README.md, the ABI rule).
+  struct Impl;
+  struct ChunkScratch;
+  // floats between rows of layer l's values (and of their delta)
   std::ptrdiff_t values_ld(int l) const;
-  // grads of layer l's weights += delta_^T a (a: the layer's input, rows_ rows)
+  // grads of layer l's weights += delta^T a (a: the layer's input, the last forward's rows)
   void add_weight_gradient(int l, const float* a);
   // one chunk of forward_grouped's rows; `packed`: s.panels hold this call's weights
   void forward_chunk(ChunkScratch& s, bool packed, const float* group_x, int group_dim, const float* row_x,
                      int rows_per_group, std::ptrdiff_t first, std::ptrdiff_t n, int gemm_threads);
 
-  std::vector<ChunkScratch> chunk_scratch_;    // forward_grouped: one per thread
-  std::vector<float> infer_out_;               // forward_grouped result
-  std::vector<float> gemm_ws_;                 // transposed weights for the matrix products
+  std::unique_ptr<Impl> impl_;
 };
 
 // Applies an activation in place.
