@@ -46,6 +46,12 @@ for _ in $(seq 1 1000); do
 done
 kill -9 -- -"$leader" 2>/dev/null || fail "the long run finished before it could be killed"
 wait "$leader" 2>/dev/null || true
+# the sweep is reaped by the wait; its run, a grandchild, may still be exiting (SIGKILL is
+# delivered, the process not yet gone) on a loaded machine: allow it five seconds
+for _ in $(seq 1 100); do
+  grep -q "1 interrupted" <<<"$("$xplore" sweep status "$work/long")" && break
+  sleep 0.05
+done
 grep -q "1 interrupted" <<<"$("$xplore" sweep status "$work/long")" || fail "a killed run should show as interrupted"
 "$xplore" sweep "$here/long_sweep.toml" --output "$work" --jobs 1 >"$work/long2.txt" 2>&1 || fail "resume: $(cat "$work/long2.txt")"
 grep -q "^resume .* from step-" "$work/long/logs/long_seed3.log" || fail "the interrupted run did not resume from its checkpoint"
