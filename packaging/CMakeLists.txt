@@ -2,7 +2,6 @@
 # The installed CMake package: find_package(xplore) gives xplore::sdk, xplore::conformance,
 # xplore::xplore, xplore_add_plugin() and xplore_add_conformance_tests().
 include(CMakePackageConfigHelpers)
-set(XPLORE_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/xplore)
 
 install(EXPORT xploreTargets NAMESPACE xplore:: DESTINATION ${XPLORE_CMAKE_INSTALL_DIR})
 configure_package_config_file(xploreConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/xploreConfig.cmake

@@ -463,8 +463,7 @@ int cmd_new(const NewArgs& a) {
   for (const auto& f : files) std::printf("  %s\n", f.c_str());
   // an installed kernel knows the prefix its SDK is in; a build tree's has none to offer
   const fs::path prefix = fs::read_symlink("/proc/self/exe").parent_path().parent_path();
-  const bool installed = fs::exists(prefix / "lib" / "cmake" / "xplore") || fs::exists(prefix / "lib64" / "cmake" / "xplore") ||
-                         fs::exists(prefix / "share" / "xplore" / "cmake");
+  const bool installed = fs::exists(prefix / XPLORE_CMAKE_INSTALL_DIR / "xploreConfig.cmake");
   const std::string prefix_arg = installed ? prefix.string() : "PREFIX (where `cmake --install build --prefix PREFIX` put the SDK)";
   std::printf("\nnext:\n  cmake -S %s -B %s/build -DCMAKE_PREFIX_PATH=%s\n  cmake --build %s/build\n"
               "  xplore check %s/build/xplore_%s.so\n  xplore run %s/%s.toml --plugin-path %s/build\n",

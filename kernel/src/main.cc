@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "new_plugin.h"
 #include "suggest.h"
 #include "xplore/nn/isa.h"
 
@@ -280,7 +281,7 @@ int main(int argc, char** argv) {
   auto* new_cmd = app.add_subcommand(
       "new", "write a complete out-of-tree plugin project (CMake, a source that passes xplore check as it is, a "
              "README, a manifest that runs it) to build against the installed SDK");
-  new_cmd->add_option("KIND", made.kind, "what the plugin offers")->check(CLI::IsMember({"env", "explorer", "learner"}))->required();
+  new_cmd->add_option("KIND", made.kind, "what the plugin offers")->check(CLI::IsMember(plugin_kinds()))->required();
   new_cmd->add_option("NAME", made.name, "the plugin's name, a lower-case identifier (its .so: xplore_NAME.so)")->required();
   new_cmd->add_option("DIR", made.dir, "the project's folder, new or empty (default: ./NAME)");
 
