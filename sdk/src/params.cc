@@ -27,26 +27,26 @@ std::string SourceRef::describe() const {
   return file + ":" + std::to_string(line) + ":" + std::to_string(column);
 }
 
-ParamSpec& ParamSchema::add(ParamSpec s) {
+ParamSpec& ParamSchema::add_spec(ParamSpec s) {
   if (find(s.name)) throw std::invalid_argument("parameter '" + s.name + "' declared twice");
   specs_.push_back(std::move(s));
   return specs_.back();
 }
 
 ParamSpec& ParamSchema::add_bool(std::string name, bool def, std::string doc) {
-  return add({std::move(name), ParamType::boolean, def, {}, {}, {}, std::move(doc)});
+  return add_spec({std::move(name), ParamType::boolean, def, {}, {}, {}, std::move(doc)});
 }
 ParamSpec& ParamSchema::add_int(std::string name, std::int64_t def, std::string doc) {
-  return add({std::move(name), ParamType::integer, def, {}, {}, {}, std::move(doc)});
+  return add_spec({std::move(name), ParamType::integer, def, {}, {}, {}, std::move(doc)});
 }
 ParamSpec& ParamSchema::add_real(std::string name, double def, std::string doc) {
-  return add({std::move(name), ParamType::real, def, {}, {}, {}, std::move(doc)});
+  return add_spec({std::move(name), ParamType::real, def, {}, {}, {}, std::move(doc)});
 }
 ParamSpec& ParamSchema::add_string(std::string name, std::string def, std::string doc) {
-  return add({std::move(name), ParamType::string, std::move(def), {}, {}, {}, std::move(doc)});
+  return add_spec({std::move(name), ParamType::string, std::move(def), {}, {}, {}, std::move(doc)});
 }
 ParamSpec& ParamSchema::add_table(std::string name, std::string doc) {
-  return add({std::move(name), ParamType::table, std::make_shared<const Params>(), {}, {}, {}, std::move(doc)});
+  return add_spec({std::move(name), ParamType::table, std::make_shared<const Params>(), {}, {}, {}, std::move(doc)});
 }
 
 const ParamSpec* ParamSchema::find(const std::string& name) const {

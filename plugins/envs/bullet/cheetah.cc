@@ -92,21 +92,24 @@ const char* BulletCheetah::id(CheetahTask task) {
   return "bullet/HalfCheetah-v2";
 }
 
-ParamSchema BulletCheetah::schema(CheetahTask task) {
-  ParamSchema s;
-  add_cheetah_task_params(s, task);
-  // the MuJoCo tasks' last parameter, so their manifests (resolved ones too) load here
-  s.add_string("model_dir", "", "must stay empty: the Bullet model is built in code (kept for MuJoCo manifests)");
-  return s;
+const ConfigSchema<BulletCheetah::Config>& BulletCheetah::config_schema(CheetahTask task) {
+  static const auto with_model_dir = [](CheetahTask t) {
+    ConfigSchema<Config> s = cheetah_task_schema<Config>(t);
+    // the MuJoCo tasks' last parameter, so their manifests (resolved ones too) load here
+    s.unbound().add_string("model_dir", "",
+                           "must stay empty: the Bullet model is built in code (kept for MuJoCo manifests)");
+    return s;
+  };
+  static const ConfigSchema<Config> schemas[] = {with_model_dir(CheetahTask::run), with_model_dir(CheetahTask::sparse),
+                                                 with_model_dir(CheetahTask::local_max_escape)};
+  return schemas[static_cast<int>(task)];
 }
 
 BulletCheetah::Config BulletCheetah::config_from(CheetahTask task, const Params& p) {
-  Config c;
-  read_cheetah_task_params(task, p, c);
   if (!p.get_string("model_dir").empty()) {
     throw ParamError("model_dir", "the Bullet cheetah has no model file; leave model_dir empty");
   }
-  return c;
+  return config_schema(task).read(p);
 }
 
 BulletCheetah::BulletCheetah(Config config) : config_(config), episode_(id(config.task)) {

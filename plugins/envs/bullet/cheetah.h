@@ -21,8 +21,7 @@ namespace xplore::bullet {
 
 // the MuJoCo cheetah's tasks and parameters (engine-free, cheetah_task.h)
 using mujoco::CheetahTask;
-using mujoco::add_cheetah_task_params;
-using mujoco::read_cheetah_task_params;
+using mujoco::cheetah_task_schema;
 
 class BulletCheetah : public Env {
  public:
@@ -40,8 +39,10 @@ class BulletCheetah : public Env {
 
   // The registered id of a task ("bullet/HalfCheetah-v2", ...).
   static const char* id(CheetahTask task);
-  // The parameters a manifest may set for a task: the MuJoCo tasks' (model_dir must be empty).
-  static ParamSchema schema(CheetahTask task);
+  // The parameters a manifest may set for a task: the MuJoCo tasks' (model_dir must be
+  // empty), each bound to its Config field.
+  static const ConfigSchema<Config>& config_schema(CheetahTask task);
+  static ParamSchema schema(CheetahTask task) { return config_schema(task).schema(); }
   static Config config_from(CheetahTask task, const Params& p);
 
   explicit BulletCheetah(Config config);

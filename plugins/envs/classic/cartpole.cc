@@ -8,16 +8,13 @@
 
 namespace xplore::classic {
 
-ParamSchema CartPole::schema() {
-  ParamSchema s;
-  s.add_int("max_episode_steps", 500, "steps after which the episode is truncated").at_least(1);
-  return s;
-}
-
-CartPole::Config CartPole::config_from(const Params& p) {
-  Config c;
-  c.max_episode_steps = static_cast<int>(p.get_int("max_episode_steps"));
-  return c;
+const ConfigSchema<CartPole::Config>& CartPole::config_schema() {
+  static const ConfigSchema<Config> schema = [] {
+    ConfigSchema<Config> s;
+    s.add("max_episode_steps", &Config::max_episode_steps, "steps after which the episode is truncated").at_least(1);
+    return s;
+  }();
+  return schema;
 }
 
 CartPole::CartPole(Config config) : config_(config) {

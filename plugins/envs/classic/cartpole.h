@@ -8,6 +8,7 @@
 #include <span>
 
 #include "env_state.h"
+#include "xplore/config_schema.h"
 #include "xplore/env.h"
 #include "xplore/params.h"
 #include "xplore/rng.h"
@@ -33,10 +34,11 @@ class CartPole : public Env {
   static constexpr double kThetaThreshold = 12.0 * 2.0 * std::numbers::pi / 360.0;
   static constexpr double kXThreshold = 2.4;
 
-  // The parameters a manifest may set for this env.
-  static ParamSchema schema();
+  // The parameters a manifest may set for this env, each bound to its Config field.
+  static const ConfigSchema<Config>& config_schema();
+  static ParamSchema schema() { return config_schema().schema(); }
   // Reads a Config from parameters already validated against schema().
-  static Config config_from(const Params& p);
+  static Config config_from(const Params& p) { return config_schema().read(p); }
 
   // Builds the env; the first reset without a seed behaves as seed 0.
   explicit CartPole(Config config);
@@ -58,17 +60,11 @@ class CartPole : public Env {
 
   // Mid-episode state for exact checkpoints.
   bool save_state(ArchiveWriter& out) const override {
-    const double s[4] = {x_, x_dot_, theta_, theta_dot_};
-    save_env_state(out, rng_, episode_, s);
+    save_env_state(out, rng_, episode_, {{"x", x_}, {"x_dot", x_dot_}, {"theta", theta_}, {"theta_dot", theta_dot_}});
     return true;
   }
   void load_state(const ArchiveReader& in) override {
-    double s[4];
-    load_env_state(in, rng_, episode_, s);
-    x_ = s[0];
-    x_dot_ = s[1];
-    theta_ = s[2];
-    theta_dot_ = s[3];
+    load_env_state(in, rng_, episode_, {{"x", &x_}, {"x_dot", &x_dot_}, {"theta", &theta_}, {"theta_dot", &theta_dot_}});
   }
 
  private:

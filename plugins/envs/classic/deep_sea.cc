@@ -6,34 +6,25 @@
 
 namespace xplore::classic {
 
-ParamSchema DeepSea::schema() {
-  ParamSchema s;
-  s.add_int("size", 10, "side N of the N x N grid; an episode lasts N steps").range(2, 64);
-  s.add_int("mapping_seed", 0, "seed of the action mapping (fixed for the env's life, not changed by reset seeds)")
-      .at_least(0);
-  s.add_string("action_mapping", "column",
-               "how the meaning of the actions is randomised: per \"column\", per \"cell\" (bsuite), or "
-               "\"fixed\" (action 1 is right)")
-      .one_of({"column", "cell", "fixed"});
-  s.add_real("move_cost", 0.01, "unscaled cost of a move right; each one costs move_cost / size").range(0.0, 1.0);
-  s.add_bool("deterministic", true,
-             "false gives bsuite's stochastic variant: a right move fails with probability 1/N and the two "
-             "bottom corners add N(0, 1) reward noise");
-  return s;
-}
-
-DeepSea::Config DeepSea::config_from(const Params& p) {
-  Config c;
-  c.size = static_cast<int>(p.get_int("size"));
-  c.mapping_seed = static_cast<std::uint64_t>(p.get_int("mapping_seed"));
-  const std::string& m = p.get_string("action_mapping");
-  if (m == "column") c.mapping = Mapping::column;
-  else if (m == "cell") c.mapping = Mapping::cell;
-  else if (m == "fixed") c.mapping = Mapping::fixed;
-  else throw ParamError("action_mapping", "unknown action_mapping \"" + m + "\"; expected column, cell or fixed");
-  c.move_cost = p.get_real("move_cost");
-  c.deterministic = p.get_bool("deterministic");
-  return c;
+const ConfigSchema<DeepSea::Config>& DeepSea::config_schema() {
+  static const ConfigSchema<Config> schema = [] {
+    ConfigSchema<Config> s;
+    s.add("size", &Config::size, "side N of the N x N grid; an episode lasts N steps").range(2, 64);
+    s.add("mapping_seed", &Config::mapping_seed,
+          "seed of the action mapping (fixed for the env's life, not changed by reset seeds)")
+        .at_least(0);
+    s.add_choice("action_mapping", &Config::mapping,
+                 {{"column", Mapping::column}, {"cell", Mapping::cell}, {"fixed", Mapping::fixed}},
+                 "how the meaning of the actions is randomised: per \"column\", per \"cell\" (bsuite), or "
+                 "\"fixed\" (action 1 is right)");
+    s.add("move_cost", &Config::move_cost, "unscaled cost of a move right; each one costs move_cost / size")
+        .range(0.0, 1.0);
+    s.add("deterministic", &Config::deterministic,
+          "false gives bsuite's stochastic variant: a right move fails with probability 1/N and the two "
+          "bottom corners add N(0, 1) reward noise");
+    return s;
+  }();
+  return schema;
 }
 
 DeepSea::DeepSea(Config config) : config_(config) {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "env_state.h"
+#include "xplore/config_schema.h"
 #include "xplore/env.h"
 #include "xplore/params.h"
 #include "xplore/rng.h"
@@ -34,10 +35,11 @@ class DeepSea : public Env {
 
   static constexpr double kGoalReward = 1.0;
 
-  // The parameters a manifest may set for this env.
-  static ParamSchema schema();
+  // The parameters a manifest may set for this env, each bound to its Config field.
+  static const ConfigSchema<Config>& config_schema();
+  static ParamSchema schema() { return config_schema().schema(); }
   // Reads a Config from parameters already validated against schema().
-  static Config config_from(const Params& p);
+  static Config config_from(const Params& p) { return config_schema().read(p); }
 
   // Builds the env and draws its action mapping; reset seeds never change the mapping.
   explicit DeepSea(Config config);
@@ -57,16 +59,16 @@ class DeepSea : public Env {
 
   // Mid-episode state for exact checkpoints.
   bool save_state(ArchiveWriter& out) const override {
-    const double s[3] = {static_cast<double>(row_), static_cast<double>(column_), static_cast<double>(reached_goal_)};
-    save_env_state(out, rng_, episode_, s);
+    save_env_state(out, rng_, episode_,
+                   {{"row", row_}, {"column", column_}, {"reached_goal", reached_goal_ ? 1.0 : 0.0}});
     return true;
   }
   void load_state(const ArchiveReader& in) override {
-    double s[3];
-    load_env_state(in, rng_, episode_, s);
-    row_ = static_cast<int>(s[0]);
-    column_ = static_cast<int>(s[1]);
-    reached_goal_ = s[2] != 0;
+    double row = 0, column = 0, reached_goal = 0;
+    load_env_state(in, rng_, episode_, {{"row", &row}, {"column", &column}, {"reached_goal", &reached_goal}});
+    row_ = static_cast<int>(row);
+    column_ = static_cast<int>(column);
+    reached_goal_ = reached_goal != 0;
   }
 
  private:

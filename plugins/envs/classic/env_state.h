@@ -4,8 +4,11 @@
 #pragma once
 
 #include <cstdint>
+#include <initializer_list>
 #include <optional>
-#include <span>
+#include <string_view>
+#include <utility>
+#include <vector>
 
 #include "xplore/archive.h"
 #include "xplore/episode_guard.h"
@@ -13,19 +16,29 @@
 
 namespace xplore::classic {
 
-// An env's whole mid-episode state: its stream, its episode guard and its physical state.
+// An env's whole mid-episode state: its stream, its episode guard and its physical state,
+// each quantity under its own name (so none can be restored into another).
 inline void save_env_state(ArchiveWriter& out, const Rng& rng, const EpisodeGuard& episode,
-                           std::span<const double> state) {
+                           std::initializer_list<std::pair<std::string_view, double>> state) {
   out.put_rng("rng", rng);
   episode.save(out);
-  out.put_doubles("state", state);
+  for (const auto& [name, value] : state) out.put_f64(name, value);
 }
 
-// Restores what save_env_state wrote; `state` must have the size that was saved.
-inline void load_env_state(const ArchiveReader& in, Rng& rng, EpisodeGuard& episode, std::span<double> state) {
-  in.get_rng("rng", rng);
-  episode.load(in);
-  in.get_doubles("state", state);
+// Restores what save_env_state wrote into the named places; reads everything before
+// changing anything, so an archive that lacks a name leaves the env as it was.
+inline void load_env_state(const ArchiveReader& in, Rng& rng, EpisodeGuard& episode,
+                           std::initializer_list<std::pair<std::string_view, double*>> state) {
+  Rng saved_rng;
+  in.get_rng("rng", saved_rng);
+  EpisodeGuard saved_episode = episode;
+  saved_episode.load(in);
+  std::vector<double> values;
+  for (const auto& entry : state) values.push_back(in.get_f64(entry.first));
+  rng = saved_rng;
+  episode = saved_episode;
+  std::size_t i = 0;
+  for (const auto& entry : state) *entry.second = values[i++];
 }
 
 // Applies Gymnasium's seeding rule: an explicit seed restarts the stream, none continues it.

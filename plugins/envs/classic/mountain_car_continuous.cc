@@ -7,19 +7,15 @@
 
 namespace xplore::classic {
 
-ParamSchema MountainCarContinuous::schema() {
-  ParamSchema s;
-  s.add_real("goal_velocity", 0.0, "the car must reach the goal at least this fast (Gym's default 0)")
-      .range(0.0, kMaxSpeed);
-  s.add_int("max_episode_steps", 999, "steps after which the episode is truncated").at_least(1);
-  return s;
-}
-
-MountainCarContinuous::Config MountainCarContinuous::config_from(const Params& p) {
-  Config c;
-  c.goal_velocity = p.get_real("goal_velocity");
-  c.max_episode_steps = static_cast<int>(p.get_int("max_episode_steps"));
-  return c;
+const ConfigSchema<MountainCarContinuous::Config>& MountainCarContinuous::config_schema() {
+  static const ConfigSchema<Config> schema = [] {
+    ConfigSchema<Config> s;
+    s.add("goal_velocity", &Config::goal_velocity, "the car must reach the goal at least this fast (Gym's default 0)")
+        .range(0.0, kMaxSpeed);
+    s.add("max_episode_steps", &Config::max_episode_steps, "steps after which the episode is truncated").at_least(1);
+    return s;
+  }();
+  return schema;
 }
 
 MountainCarContinuous::MountainCarContinuous(Config config) : config_(config) {

@@ -7,6 +7,7 @@
 #include <span>
 
 #include "env_state.h"
+#include "xplore/config_schema.h"
 #include "xplore/env.h"
 #include "xplore/params.h"
 #include "xplore/rng.h"
@@ -28,10 +29,11 @@ class MountainCarContinuous : public Env {
   static constexpr double kPower = 0.0015;
   static constexpr double kGoalReward = 100.0;
 
-  // The parameters a manifest may set for this env.
-  static ParamSchema schema();
+  // The parameters a manifest may set for this env, each bound to its Config field.
+  static const ConfigSchema<Config>& config_schema();
+  static ParamSchema schema() { return config_schema().schema(); }
   // Reads a Config from parameters already validated against schema().
-  static Config config_from(const Params& p);
+  static Config config_from(const Params& p) { return config_schema().read(p); }
 
   // Builds the env; the first reset without a seed behaves as seed 0.
   explicit MountainCarContinuous(Config config);
@@ -49,15 +51,11 @@ class MountainCarContinuous : public Env {
 
   // Mid-episode state for exact checkpoints.
   bool save_state(ArchiveWriter& out) const override {
-    const double s[2] = {position_, velocity_};
-    save_env_state(out, rng_, episode_, s);
+    save_env_state(out, rng_, episode_, {{"position", position_}, {"velocity", velocity_}});
     return true;
   }
   void load_state(const ArchiveReader& in) override {
-    double s[2];
-    load_env_state(in, rng_, episode_, s);
-    position_ = s[0];
-    velocity_ = s[1];
+    load_env_state(in, rng_, episode_, {{"position", &position_}, {"velocity", &velocity_}});
   }
 
  private:

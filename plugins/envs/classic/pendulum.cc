@@ -8,18 +8,14 @@
 
 namespace xplore::classic {
 
-ParamSchema Pendulum::schema() {
-  ParamSchema s;
-  s.add_real("g", 10.0, "gravitational acceleration in m/s^2 (Gym's default is 10)").range(0.0, 100.0);
-  s.add_int("max_episode_steps", 200, "steps after which the episode is truncated").at_least(1);
-  return s;
-}
-
-Pendulum::Config Pendulum::config_from(const Params& p) {
-  Config c;
-  c.gravity = p.get_real("g");
-  c.max_episode_steps = static_cast<int>(p.get_int("max_episode_steps"));
-  return c;
+const ConfigSchema<Pendulum::Config>& Pendulum::config_schema() {
+  static const ConfigSchema<Config> schema = [] {
+    ConfigSchema<Config> s;
+    s.add("g", &Config::gravity, "gravitational acceleration in m/s^2 (Gym's default is 10)").range(0.0, 100.0);
+    s.add("max_episode_steps", &Config::max_episode_steps, "steps after which the episode is truncated").at_least(1);
+    return s;
+  }();
+  return schema;
 }
 
 Pendulum::Pendulum(Config config) : config_(config) {

@@ -7,25 +7,21 @@
 
 namespace xplore::minatar {
 
-ParamSchema env_schema(bool ramping) {
-  ParamSchema s;
-  s.add_real("sticky_action_prob", 0.1,
-             "probability that the previous action is repeated in place of the chosen one (MinAtar's 0.1)")
-      .range(0.0, 1.0);
-  s.add_int("max_episode_steps", 10000, "steps after which the episode is truncated (MinAtar itself has no limit)")
-      .at_least(1);
-  if (ramping) {
-    s.add_bool("difficulty_ramping", true, "the game speeds up as it goes on, as in MinAtar");
-  }
-  return s;
-}
-
-EnvConfig env_config_from(const Params& p) {
-  EnvConfig c;
-  c.sticky_action_prob = p.get_real("sticky_action_prob");
-  c.max_episode_steps = static_cast<int>(p.get_int("max_episode_steps"));
-  if (p.has("difficulty_ramping")) c.difficulty_ramping = p.get_bool("difficulty_ramping");
-  return c;
+const ConfigSchema<EnvConfig>& env_config_schema(bool ramping) {
+  static const auto make = [](bool with_ramping) {
+    ConfigSchema<EnvConfig> s;
+    s.add("sticky_action_prob", &EnvConfig::sticky_action_prob,
+          "probability that the previous action is repeated in place of the chosen one (MinAtar's 0.1)")
+        .range(0.0, 1.0);
+    s.add("max_episode_steps", &EnvConfig::max_episode_steps,
+          "steps after which the episode is truncated (MinAtar itself has no limit)")
+        .at_least(1);
+    if (with_ramping)
+      s.add("difficulty_ramping", &EnvConfig::difficulty_ramping, "the game speeds up as it goes on, as in MinAtar");
+    return s;
+  };
+  static const ConfigSchema<EnvConfig> schemas[] = {make(false), make(true)};
+  return schemas[ramping ? 1 : 0];
 }
 
 GameEnv::GameEnv(std::string id, std::unique_ptr<Game> game, EnvConfig config, std::span<const Action> actions)

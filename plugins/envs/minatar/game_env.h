@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "xplore/config_schema.h"
 #include "xplore/archive.h"
 #include "xplore/env.h"
 #include "xplore/episode_guard.h"
@@ -128,10 +129,9 @@ struct EnvConfig {
   bool difficulty_ramping = true;   // read only by the games that ramp
 };
 
-// The parameters of a MinAtar env; `ramping` adds difficulty_ramping.
-ParamSchema env_schema(bool ramping);
-// Reads an EnvConfig from parameters validated against env_schema().
-EnvConfig env_config_from(const Params& p);
+// The parameters of a MinAtar env, bound to EnvConfig's fields; `ramping` adds
+// difficulty_ramping (the games without it keep its default, unread).
+const ConfigSchema<EnvConfig>& env_config_schema(bool ramping);
 
 // MinAtar's minimal action sets (its Environment.minimal_action_set()): the -v1 ids' actions.
 inline constexpr Action kBreakoutActions[] = {noop, left, right};

@@ -28,9 +28,9 @@ void add_game(ComponentRegistry& registry, const std::string& name, const std::s
     const std::string what = summary + (v1 ? "; MinAtar's minimal action set, Discrete(" +
                                                  std::to_string(actions.size()) + ")"
                                            : "; all six actions");
-    registry.add_env(id, what, env_schema(ramps),
-                     [id, make_game, actions](const Params& p, const EnvContext&) -> std::unique_ptr<Env> {
-                       const EnvConfig c = env_config_from(p);
+    registry.add_env(id, what, env_config_schema(ramps).schema(),
+                     [id, make_game, actions, ramps](const Params& p, const EnvContext&) -> std::unique_ptr<Env> {
+                       const EnvConfig c = env_config_schema(ramps).read(p);
                        return std::make_unique<GameEnv>(id, make_game(c.difficulty_ramping), c, actions);
                      });
   }

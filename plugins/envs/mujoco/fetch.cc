@@ -51,26 +51,25 @@ const FetchFigures& Fetch::figures(FetchTask task) {
   return kPush;
 }
 
-ParamSchema Fetch::schema(FetchTask task) {
-  ParamSchema s;
-  s.add_int("max_episode_steps", 50, "steps after which the episode is truncated (Gym's 50)").at_least(1);
-  s.add_string("reward_type", "sparse", "\"sparse\": -(d > distance_threshold); \"dense\": -d")
-      .one_of({"sparse", "dense"});
-  s.add_real("distance_threshold", 0.05, "success radius in metres around the goal").range(1e-6, 10.0);
-  s.add_string("model_dir", "",
-               std::string("folder holding ") + figures(task).model_file +
-                   " and its includes (empty: mujoco_models beside the plugin)");
-  return s;
-}
-
-Fetch::Config Fetch::config_from(FetchTask task, const Params& p) {
-  Config c;
-  c.task = task;
-  c.max_episode_steps = static_cast<int>(p.get_int("max_episode_steps"));
-  c.dense = p.get_string("reward_type") == "dense";
-  c.distance_threshold = p.get_real("distance_threshold");
-  c.model_dir = p.get_string("model_dir");
-  return c;
+const ConfigSchema<Fetch::Config>& Fetch::config_schema(FetchTask task) {
+  static const auto make = [](FetchTask t) {
+    Config defaults;
+    defaults.task = t;
+    ConfigSchema<Config> s(defaults);
+    s.add("max_episode_steps", &Config::max_episode_steps, "steps after which the episode is truncated (Gym's 50)")
+        .at_least(1);
+    s.add_choice("reward_type", &Config::dense, {{"sparse", false}, {"dense", true}},
+                 "\"sparse\": -(d > distance_threshold); \"dense\": -d");
+    s.add("distance_threshold", &Config::distance_threshold, "success radius in metres around the goal")
+        .range(1e-6, 10.0);
+    s.add("model_dir", &Config::model_dir,
+          std::string("folder holding ") + figures(t).model_file +
+              " and its includes (empty: mujoco_models beside the plugin)");
+    return s;
+  };
+  static const ConfigSchema<Config> schemas[] = {make(FetchTask::push), make(FetchTask::slide),
+                                                 make(FetchTask::pick_and_place)};
+  return schemas[static_cast<int>(task)];
 }
 
 Fetch::Fetch(Config config)

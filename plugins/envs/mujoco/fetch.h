@@ -10,6 +10,7 @@
 #include <span>
 #include <string>
 
+#include "xplore/config_schema.h"
 #include "xplore/episode_guard.h"
 #include "scene_renderer.h"
 #include "sim.h"
@@ -59,10 +60,11 @@ class Fetch : public Env {
 
   // The figures of a task.
   static const FetchFigures& figures(FetchTask task);
-  // The parameters a manifest may set for a task.
-  static ParamSchema schema(FetchTask task);
+  // The parameters a manifest may set for a task, each bound to its Config field.
+  static const ConfigSchema<Config>& config_schema(FetchTask task);
+  static ParamSchema schema(FetchTask task) { return config_schema(task).schema(); }
   // Reads a Config for a task from parameters already validated against schema(task).
-  static Config config_from(FetchTask task, const Params& p);
+  static Config config_from(FetchTask task, const Params& p) { return config_schema(task).read(p); }
 
   // Loads the task's model; the first reset without a seed behaves as seed 0.
   explicit Fetch(Config config);

@@ -22,18 +22,15 @@ const char* HalfCheetah::id(CheetahTask task, CheetahTiming timing) {
   return "mujoco/HalfCheetah-v2";
 }
 
-ParamSchema HalfCheetah::schema(CheetahTask task) {
-  ParamSchema s;
-  add_cheetah_task_params(s, task);
-  s.add_string("model_dir", "", "folder holding half_cheetah.xml (empty: mujoco_models beside the plugin)");
-  return s;
-}
-
-HalfCheetah::Config HalfCheetah::config_from(CheetahTask task, const Params& p) {
-  Config c;
-  read_cheetah_task_params(task, p, c);
-  c.model_dir = p.get_string("model_dir");
-  return c;
+const ConfigSchema<HalfCheetah::Config>& HalfCheetah::config_schema(CheetahTask task) {
+  static const auto with_model_dir = [](CheetahTask t) {
+    ConfigSchema<Config> s = cheetah_task_schema<Config>(t);
+    s.add("model_dir", &Config::model_dir, "folder holding half_cheetah.xml (empty: mujoco_models beside the plugin)");
+    return s;
+  };
+  static const ConfigSchema<Config> schemas[] = {with_model_dir(CheetahTask::run), with_model_dir(CheetahTask::sparse),
+                                                 with_model_dir(CheetahTask::local_max_escape)};
+  return schemas[static_cast<int>(task)];
 }
 
 HalfCheetah::HalfCheetah(Config config)

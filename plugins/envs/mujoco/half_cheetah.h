@@ -48,10 +48,11 @@ class HalfCheetah : public Env {
   // Observation floats and physics steps per env step of a timing.
   static int observation_dim(CheetahTiming timing) { return timing == CheetahTiming::vime ? 20 : 17; }
   static int frame_skip(CheetahTiming timing) { return timing == CheetahTiming::vime ? 1 : 5; }
-  // The parameters a manifest may set for a task.
-  static ParamSchema schema(CheetahTask task);
+  // The parameters a manifest may set for a task, each bound to its Config field.
+  static const ConfigSchema<Config>& config_schema(CheetahTask task);
+  static ParamSchema schema(CheetahTask task) { return config_schema(task).schema(); }
   // Reads a Config for a task from parameters already validated against schema(task).
-  static Config config_from(CheetahTask task, const Params& p);
+  static Config config_from(CheetahTask task, const Params& p) { return config_schema(task).read(p); }
 
   // Loads the model; the first reset without a seed behaves as seed 0.
   explicit HalfCheetah(Config config);

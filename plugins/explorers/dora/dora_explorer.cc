@@ -59,8 +59,11 @@ void SarsaMemory::get(std::size_t i, float* obs, float* action, float* next_obs,
 
 void SarsaMemory::save(ArchiveWriter& out, std::string_view name) const {
   ArchiveWriter w = out.scope(name);
-  const std::uint64_t shape[5] = {capacity_, obs_dim_, act_dim_, size_, next_};
-  w.put_u64s("shape", shape);
+  w.put_u64("capacity", capacity_);
+  w.put_u64("obs_dim", obs_dim_);
+  w.put_u64("act_dim", act_dim_);
+  w.put_u64("size", size_);
+  w.put_u64("next", next_);
   w.put_floats("obs", obs_);
   w.put_floats("action", action_);
   w.put_floats("next_obs", next_obs_);
@@ -69,62 +72,58 @@ void SarsaMemory::save(ArchiveWriter& out, std::string_view name) const {
 }
 
 void SarsaMemory::load(const ArchiveReader& in, std::string_view name) {
+  // read and check everything before changing anything
   const ArchiveReader r = in.scope(name);
-  std::uint64_t shape[5];
-  r.get_u64s("shape", shape);
-  if (shape[0] != capacity_ || shape[1] != obs_dim_ || shape[2] != act_dim_)
-    throw ArchiveError("dora-v1: the checkpoint's SARSA memory has capacity " + std::to_string(shape[0]) + ", obs " +
-                       std::to_string(shape[1]) + ", action " + std::to_string(shape[2]) + "; this explorer has " +
+  const std::uint64_t capacity = r.get_u64("capacity"), obs_dim = r.get_u64("obs_dim"), act_dim = r.get_u64("act_dim");
+  if (capacity != capacity_ || obs_dim != obs_dim_ || act_dim != act_dim_)
+    throw ArchiveError("dora-v1: the checkpoint's SARSA memory has capacity " + std::to_string(capacity) + ", obs " +
+                       std::to_string(obs_dim) + ", action " + std::to_string(act_dim) + "; this explorer has " +
                        std::to_string(capacity_) + ", " + std::to_string(obs_dim_) + ", " + std::to_string(act_dim_));
-  size_ = shape[3];
-  next_ = shape[4];
-  obs_ = r.get_float_vector("obs");
-  action_ = r.get_float_vector("action");
-  next_obs_ = r.get_float_vector("next_obs");
-  next_action_ = r.get_float_vector("next_action");
-  terminal_ = r.get_float_vector("terminal");
-  if (terminal_.size() != size_ || obs_.size() != size_ * obs_dim_ || action_.size() != size_ * act_dim_ ||
-      next_obs_.size() != obs_.size() || next_action_.size() != action_.size())
+  const std::uint64_t size = r.get_u64("size"), next = r.get_u64("next");
+  std::vector<float> obs = r.get_float_vector("obs"), action = r.get_float_vector("action"),
+                     next_obs = r.get_float_vector("next_obs"), next_action = r.get_float_vector("next_action"),
+                     terminal = r.get_float_vector("terminal");
+  if (size > capacity_ || next >= std::max<std::uint64_t>(capacity_, 1) || terminal.size() != size ||
+      obs.size() != size * obs_dim_ || action.size() != size * act_dim_ || next_obs.size() != obs.size() ||
+      next_action.size() != action.size())
     throw ArchiveError("dora-v1: the checkpoint's SARSA memory holds columns of inconsistent lengths");
+  size_ = size;
+  next_ = next;
+  obs_ = std::move(obs);
+  action_ = std::move(action);
+  next_obs_ = std::move(next_obs);
+  next_action_ = std::move(next_action);
+  terminal_ = std::move(terminal);
 }
 
 // ---- the explorer ----
 
-ParamSchema DoraExplorer::schema() {
-  ParamSchema s;
-  s.add_real("beta", 0.05, "bonus scale: the learner trains on r + beta / sqrt(-ln E(s, a) + 0.01)").at_least(0.0);
-  s.add_real("gamma_e", 0.99, "discount of the E-values: E(s, a) <- gamma_e E'(s', a'), 0 at terminal transitions")
-      .range(0.0, 1.0);
-  s.add_int("hidden", 256, "units per hidden layer of the E network").range(1, 4096);
-  s.add_int("layers", 2, "hidden layers of the E network").range(1, 8);
-  s.add_real("lr", 1e-4, "Adam learning rate of the E network").range(1e-8, 1.0);
-  s.add_real("tau", 0.005, "soft-update rate of the target E network that gives E'; 1 bootstraps from E itself")
-      .range(1e-6, 1.0);
-  s.add_real("e_init", 0.99, "E at the start: the output bias is logit(e_init), so every E starts near it")
-      .range(0.5, 0.999999);
-  s.add_bool("normalize_obs", true, "feed E observations normalised by their running mean and std");
-  s.add_real("obs_clip", 5.0, "normalised observations are clipped to [-obs_clip, obs_clip]").range(1e-3, 1e6);
-  s.add_int("memory", 1000000, "capacity of the (s, a, s', a') memory E is trained on").range(1, 1LL << 32);
-  s.add_int("batch_size", 0, "rows of each E step, drawn from the memory; 0 uses the learner's batch size").at_least(0);
-  ActionNoise::add_to_schema(s);
-  return s;
-}
-
-DoraExplorer::Config DoraExplorer::config_from(const Params& p) {
-  Config c;
-  c.noise = ActionNoise::config_from(p);
-  c.beta = p.get_real("beta");
-  c.gamma_e = p.get_real("gamma_e");
-  c.hidden = static_cast<int>(p.get_int("hidden"));
-  c.layers = static_cast<int>(p.get_int("layers"));
-  c.lr = p.get_real("lr");
-  c.tau = p.get_real("tau");
-  c.e_init = p.get_real("e_init");
-  c.normalize_obs = p.get_bool("normalize_obs");
-  c.obs_clip = p.get_real("obs_clip");
-  c.memory = static_cast<std::size_t>(p.get_int("memory"));
-  c.batch_size = static_cast<std::size_t>(p.get_int("batch_size"));
-  return c;
+const ConfigSchema<DoraExplorer::Config>& DoraExplorer::config_schema() {
+  static const ConfigSchema<Config> schema = [] {
+    ConfigSchema<Config> s;
+    s.add("beta", &Config::beta, "bonus scale: the learner trains on r + beta / sqrt(-ln E(s, a) + 0.01)")
+        .at_least(0.0);
+    s.add("gamma_e", &Config::gamma_e,
+          "discount of the E-values: E(s, a) <- gamma_e E'(s', a'), 0 at terminal transitions")
+        .range(0.0, 1.0);
+    s.add("hidden", &Config::hidden, "units per hidden layer of the E network").range(1, 4096);
+    s.add("layers", &Config::layers, "hidden layers of the E network").range(1, 8);
+    s.add("lr", &Config::lr, "Adam learning rate of the E network").range(1e-8, 1.0);
+    s.add("tau", &Config::tau, "soft-update rate of the target E network that gives E'; 1 bootstraps from E itself")
+        .range(1e-6, 1.0);
+    s.add("e_init", &Config::e_init, "E at the start: the output bias is logit(e_init), so every E starts near it")
+        .range(0.5, 0.999999);
+    s.add("normalize_obs", &Config::normalize_obs, "feed E observations normalised by their running mean and std");
+    s.add("obs_clip", &Config::obs_clip, "normalised observations are clipped to [-obs_clip, obs_clip]")
+        .range(1e-3, 1e6);
+    s.add("memory", &Config::memory, "capacity of the (s, a, s', a') memory E is trained on").range(1, 1LL << 32);
+    s.add("batch_size", &Config::batch_size,
+          "rows of each E step, drawn from the memory; 0 uses the learner's batch size")
+        .at_least(0);
+    s.include(ActionNoise::config_schema(), [](Config& c) -> NoiseConfig& { return c.noise; });
+    return s;
+  }();
+  return schema;
 }
 
 namespace {

@@ -59,10 +59,11 @@ class DoraExplorer : public Explorer {
     std::size_t batch_size = 0;  // rows of each E step; 0 takes the learner's batch size
   };
 
-  // The parameters a manifest may set for this explorer.
-  static ParamSchema schema();
+  // The parameters a manifest may set for this explorer, each bound to its Config field.
+  static const ConfigSchema<Config>& config_schema();
+  static ParamSchema schema() { return config_schema().schema(); }
   // Reads a Config from parameters already validated against schema().
-  static Config config_from(const Params& p);
+  static Config config_from(const Params& p) { return config_schema().read(p); }
 
   // Builds the explorer over the context's learner, spaces and stream.
   DoraExplorer(Config config, const ExplorerContext& context);

@@ -7,12 +7,6 @@
 
 namespace xplore::epsilon_greedy {
 
-ParamSchema EpsilonGreedy::schema() {
-  ParamSchema s;
-  ActionNoise::add_to_schema(s);
-  return s;
-}
-
 EpsilonGreedy::EpsilonGreedy(Config config, const ExplorerContext& context)
     : noise_(config, context.spec.action, context.learner, context.rng.derive("act")),
       sample_rng_(context.rng.derive("sample")) {

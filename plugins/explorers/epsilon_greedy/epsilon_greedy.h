@@ -18,11 +18,11 @@ class EpsilonGreedy : public Explorer {
  public:
   using Config = NoiseConfig;
 
-  // The parameters a manifest may set for this explorer.
-  static ParamSchema schema();
+  // The parameters a manifest may set for this explorer: the SDK's noise parameters.
+  static ParamSchema schema() { return ActionNoise::config_schema().schema(); }
   // Reads a Config from parameters already validated against schema(); throws ParamError
   // for combinations the schema cannot express (epsilon_final above epsilon).
-  static Config config_from(const Params& p) { return ActionNoise::config_from(p); }
+  static Config config_from(const Params& p) { return ActionNoise::config_schema().read(p); }
 
   // Builds the explorer over the context's learner and action space.
   EpsilonGreedy(Config config, const ExplorerContext& context);

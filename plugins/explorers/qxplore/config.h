@@ -7,6 +7,7 @@
 
 #include "xplore/action_noise.h"
 #include "xplore/bonus/rnd.h"
+#include "xplore/config_schema.h"
 #include "xplore/params.h"
 
 namespace xplore::qxplore {
@@ -44,12 +45,11 @@ struct Config {
   Params qx;  // learner settings of Qx that differ from [learner]
 };
 
-// The parameters a manifest may set for qxplore-v1.
-ParamSchema make_schema();
-
-// Reads a Config from parameters already validated against make_schema(); throws
-// ParamError for combinations the schema cannot express.
-Config config_from_params(const Params& p);
+// The parameters a manifest may set for qxplore-v1, each bound to its Config field;
+// reading throws ParamError for combinations a range cannot express.
+const ConfigSchema<Config>& config_schema();
+inline ParamSchema make_schema() { return config_schema().schema(); }
+inline Config config_from_params(const Params& p) { return config_schema().read(p); }
 
 // The manifest spelling of a reward kind ("td_abs", ...).
 const char* reward_name(RewardKind kind);

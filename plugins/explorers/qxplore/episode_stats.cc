@@ -26,20 +26,21 @@ double EpisodeStats::recent_return() const {
 
 void EpisodeStats::save(ArchiveWriter& out, std::string_view name) const {
   const std::string n(name);
-  const std::uint64_t counts[2] = {episodes_, terminated_};
-  out.put_u64s(n + "/counts", counts);
+  out.put_u64(n + "/episodes", episodes_);
+  out.put_u64(n + "/terminated", terminated_);
   out.put_f64(n + "/current", current_);
   out.put_doubles(n + "/recent", recent_);
 }
 
 void EpisodeStats::load(const ArchiveReader& in, std::string_view name) {
   const std::string n(name);
-  std::uint64_t counts[2];
-  in.get_u64s(n + "/counts", counts);
-  episodes_ = counts[0];
-  terminated_ = counts[1];
-  current_ = in.get_f64(n + "/current");
+  const std::uint64_t episodes = in.get_u64(n + "/episodes");
+  const std::uint64_t terminated = in.get_u64(n + "/terminated");
+  const double current = in.get_f64(n + "/current");
   in.get_doubles(n + "/recent", recent_);
+  episodes_ = episodes;
+  terminated_ = terminated;
+  current_ = current;
 }
 
 }  // namespace xplore::qxplore

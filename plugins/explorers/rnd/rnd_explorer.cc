@@ -8,38 +8,35 @@
 
 namespace xplore::rnd {
 
-ParamSchema RndExplorer::schema() {
-  ParamSchema s;
-  s.add_real("beta", 0.5,
-             "intrinsic coefficient: the learner trains on r + beta * bonus (0.5 is the original RND's "
-             "2:1 ratio of extrinsic to intrinsic coefficients)")
-      .at_least(0.0);
-  s.add_real("gamma_intrinsic", 0.99,
-             "discount of the per-episode intrinsic return whose running std divides the bonus")
-      .range(0.0, 1.0);
-  s.add_int("hidden", 256, "units per hidden layer of the target and predictor networks").range(1, 4096);
-  s.add_int("layers", 2, "hidden layers of the target and predictor networks").range(1, 8);
-  s.add_int("output", 512, "width of the embedding the target and predictor output").range(1, 4096);
-  s.add_real("lr", 1e-4, "Adam learning rate of the predictor").range(1e-8, 1.0);
-  s.add_real("obs_clip", 5.0, "normalised observations are clipped to [-obs_clip, obs_clip]").range(1e-3, 1e6);
-  s.add_int("batch_size", 0, "rows of each predictor step, drawn from the actor's stream; 0 uses the learner's batch size")
-      .at_least(0);
-  ActionNoise::add_to_schema(s);
-  return s;
-}
-
-RndExplorer::Config RndExplorer::config_from(const Params& p) {
-  Config c;
-  c.noise = ActionNoise::config_from(p);
-  c.beta = p.get_real("beta");
-  c.gamma_intrinsic = p.get_real("gamma_intrinsic");
-  c.rnd.hidden = static_cast<int>(p.get_int("hidden"));
-  c.rnd.layers = static_cast<int>(p.get_int("layers"));
-  c.rnd.output = static_cast<int>(p.get_int("output"));
-  c.rnd.lr = static_cast<float>(p.get_real("lr"));
-  c.rnd.obs_clip = static_cast<float>(p.get_real("obs_clip"));
-  c.batch_size = static_cast<std::size_t>(p.get_int("batch_size"));
-  return c;
+const ConfigSchema<RndExplorer::Config>& RndExplorer::config_schema() {
+  static const ConfigSchema<Config> schema = [] {
+    ConfigSchema<Config> s;
+    s.add("beta", &Config::beta,
+          "intrinsic coefficient: the learner trains on r + beta * bonus (0.5 is the original RND's "
+          "2:1 ratio of extrinsic to intrinsic coefficients)")
+        .at_least(0.0);
+    s.add("gamma_intrinsic", &Config::gamma_intrinsic,
+          "discount of the per-episode intrinsic return whose running std divides the bonus")
+        .range(0.0, 1.0);
+    s.add("hidden", [](Config& c) -> int& { return c.rnd.hidden; },
+          "units per hidden layer of the target and predictor networks")
+        .range(1, 4096);
+    s.add("layers", [](Config& c) -> int& { return c.rnd.layers; }, "hidden layers of the target and predictor networks")
+        .range(1, 8);
+    s.add("output", [](Config& c) -> int& { return c.rnd.output; },
+          "width of the embedding the target and predictor output")
+        .range(1, 4096);
+    s.add("lr", [](Config& c) -> float& { return c.rnd.lr; }, "Adam learning rate of the predictor").range(1e-8, 1.0);
+    s.add("obs_clip", [](Config& c) -> float& { return c.rnd.obs_clip; },
+          "normalised observations are clipped to [-obs_clip, obs_clip]")
+        .range(1e-3, 1e6);
+    s.add("batch_size", &Config::batch_size,
+          "rows of each predictor step, drawn from the actor's stream; 0 uses the learner's batch size")
+        .at_least(0);
+    s.include(ActionNoise::config_schema(), [](Config& c) -> NoiseConfig& { return c.noise; });
+    return s;
+  }();
+  return schema;
 }
 
 namespace {

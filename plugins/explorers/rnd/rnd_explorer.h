@@ -25,10 +25,11 @@ class RndExplorer : public Explorer {
     std::size_t batch_size = 0;    // predictor batch; 0 takes the learner's batch size
   };
 
-  // The parameters a manifest may set for this explorer.
-  static ParamSchema schema();
+  // The parameters a manifest may set for this explorer, each bound to its Config field.
+  static const ConfigSchema<Config>& config_schema();
+  static ParamSchema schema() { return config_schema().schema(); }
   // Reads a Config from parameters already validated against schema().
-  static Config config_from(const Params& p);
+  static Config config_from(const Params& p) { return config_schema().read(p); }
 
   // Builds the explorer over the context's learner, spaces and stream.
   RndExplorer(Config config, const ExplorerContext& context);

@@ -52,72 +52,53 @@ int argmax(const float* q, int n) {
 
 // ---- parameters ---------------------------------------------------------------------
 
-ParamSchema make_schema() {
-  ParamSchema s;
-  s.add_int("hidden", 512, "units in each hidden layer of the shared trunk (Dopamine's dense layer has 512)")
-      .range(1, 8192);
-  s.add_int("layers", 1, "hidden ReLU layers of the shared trunk").range(1, 16);
-  s.add_int("head_hidden", 0, "units of one ReLU layer inside each head (value, advantage or Q); 0: linear heads")
-      .range(0, 8192);
-  s.add_bool("dueling", true, "dueling head Q = V + A - mean(A); false: one linear head gives Q directly");
-  s.add_int("conv_filters", 16,
-            "image observations only (the env gives an observation shape): filters of the ReLU convolution "
-            "in front of the trunk (MinAtar's DQN has 16)")
-      .range(1, 1024);
-  s.add_int("conv_kernel", 3, "image observations only: the convolution's kernel is conv_kernel x conv_kernel "
-                              "pixels, 'valid' padding (no pixel outside the image)")
-      .range(1, 64);
-  s.add_int("conv_stride", 1, "image observations only: pixels between neighbouring kernel positions").range(1, 64);
-  s.add_bool("double", true, "double DQN target: the online network picks a', the target network scores it; "
-                             "false: max over the target network");
-  s.add_real("gamma", 0.99, "discount factor").range(0.0, 1.0);
-  s.add_real("lr", 2.5e-4, "learning rate of the optimiser").range(1e-9, 1.0);
-  s.add_string("optimizer", "rmsprop", "\"rmsprop\" (Dopamine's, centred by default) or \"adam\"")
-      .one_of({"rmsprop", "adam"});
-  s.add_real("rmsprop_decay", 0.95, "RMSProp moving-average factor of squared gradients").range(0.0, 1.0);
-  s.add_real("rmsprop_eps", 1e-5, "RMSProp epsilon, added to the root of the (centred) second moment")
-      .range(0.0, 1.0);
-  s.add_bool("rmsprop_centered", true, "centred RMSProp: divide by the gradient's variance, not its raw second moment");
-  s.add_real("adam_eps", 1e-8, "Adam epsilon").range(0.0, 1.0);
-  s.add_int("target_update", 2000,
-            "update() calls between copies of the online network into the target (Dopamine's 8000 env steps "
-            "at one update every 4 steps)")
-      .range(1, 1e12);
-  s.add_real("huber_delta", 1.0, "Huber loss threshold: quadratic within +-delta of the target, linear beyond")
-      .range(1e-6, 1e6);
-  s.add_real("grad_clip", 0.0, "clip the gradient's global L2 norm to this value before each step; 0: no clipping")
-      .range(0.0, 1e6);
-  return s;
-}
-
-Config config_from_params(const Params& p) {
-  Config c;
-  c.hidden = static_cast<int>(p.get_int("hidden"));
-  c.layers = static_cast<int>(p.get_int("layers"));
-  c.head_hidden = static_cast<int>(p.get_int("head_hidden"));
-  c.dueling = p.get_bool("dueling");
-  c.conv_filters = static_cast<int>(p.get_int("conv_filters"));
-  c.conv_kernel = static_cast<int>(p.get_int("conv_kernel"));
-  c.conv_stride = static_cast<int>(p.get_int("conv_stride"));
-  c.double_q = p.get_bool("double");
-  c.gamma = static_cast<float>(p.get_real("gamma"));
-  c.lr = static_cast<float>(p.get_real("lr"));
-  const std::string& optimizer = p.get_string("optimizer");
-  if (optimizer == "rmsprop") {
-    c.optimizer = OptimizerKind::rmsprop;
-  } else if (optimizer == "adam") {
-    c.optimizer = OptimizerKind::adam;
-  } else {
-    throw ParamError("optimizer", "optimizer must be \"rmsprop\" or \"adam\", got \"" + optimizer + "\"");
-  }
-  c.rmsprop_decay = static_cast<float>(p.get_real("rmsprop_decay"));
-  c.rmsprop_eps = static_cast<float>(p.get_real("rmsprop_eps"));
-  c.rmsprop_centered = p.get_bool("rmsprop_centered");
-  c.adam_eps = static_cast<float>(p.get_real("adam_eps"));
-  c.target_update = p.get_int("target_update");
-  c.huber_delta = static_cast<float>(p.get_real("huber_delta"));
-  c.grad_clip = static_cast<float>(p.get_real("grad_clip"));
-  return c;
+const ConfigSchema<Config>& config_schema() {
+  static const ConfigSchema<Config> schema = [] {
+    ConfigSchema<Config> s;
+    s.add("hidden", &Config::hidden, "units in each hidden layer of the shared trunk (Dopamine's dense layer has 512)")
+        .range(1, 8192);
+    s.add("layers", &Config::layers, "hidden ReLU layers of the shared trunk").range(1, 16);
+    s.add("head_hidden", &Config::head_hidden,
+          "units of one ReLU layer inside each head (value, advantage or Q); 0: linear heads")
+        .range(0, 8192);
+    s.add("dueling", &Config::dueling, "dueling head Q = V + A - mean(A); false: one linear head gives Q directly");
+    s.add("conv_filters", &Config::conv_filters,
+          "image observations only (the env gives an observation shape): filters of the ReLU convolution "
+          "in front of the trunk (MinAtar's DQN has 16)")
+        .range(1, 1024);
+    s.add("conv_kernel", &Config::conv_kernel,
+          "image observations only: the convolution's kernel is conv_kernel x conv_kernel "
+          "pixels, 'valid' padding (no pixel outside the image)")
+        .range(1, 64);
+    s.add("conv_stride", &Config::conv_stride, "image observations only: pixels between neighbouring kernel positions")
+        .range(1, 64);
+    s.add("double", &Config::double_q,
+          "double DQN target: the online network picks a', the target network scores it; "
+          "false: max over the target network");
+    s.add("gamma", &Config::gamma, "discount factor").range(0.0, 1.0);
+    s.add("lr", &Config::lr, "learning rate of the optimiser").range(1e-9, 1.0);
+    s.add_choice("optimizer", &Config::optimizer, {{"rmsprop", OptimizerKind::rmsprop}, {"adam", OptimizerKind::adam}},
+                 "\"rmsprop\" (Dopamine's, centred by default) or \"adam\"");
+    s.add("rmsprop_decay", &Config::rmsprop_decay, "RMSProp moving-average factor of squared gradients")
+        .range(0.0, 1.0);
+    s.add("rmsprop_eps", &Config::rmsprop_eps, "RMSProp epsilon, added to the root of the (centred) second moment")
+        .range(0.0, 1.0);
+    s.add("rmsprop_centered", &Config::rmsprop_centered,
+          "centred RMSProp: divide by the gradient's variance, not its raw second moment");
+    s.add("adam_eps", &Config::adam_eps, "Adam epsilon").range(0.0, 1.0);
+    s.add("target_update", &Config::target_update,
+          "update() calls between copies of the online network into the target (Dopamine's 8000 env steps "
+          "at one update every 4 steps)")
+        .range(1, 1e12);
+    s.add("huber_delta", &Config::huber_delta,
+          "Huber loss threshold: quadratic within +-delta of the target, linear beyond")
+        .range(1e-6, 1e6);
+    s.add("grad_clip", &Config::grad_clip,
+          "clip the gradient's global L2 norm to this value before each step; 0: no clipping")
+        .range(0.0, 1e6);
+    return s;
+  }();
+  return schema;
 }
 
 std::unique_ptr<Learner> make_learner(const Params& params, const LearnerContext& ctx) {

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "q_network.h"
+#include "xplore/config_schema.h"
 #include "xplore/learner.h"
 #include "xplore/nn/optim.h"
 #include "xplore/params.h"
@@ -44,11 +45,11 @@ struct Config {
   float grad_clip = 0.0f;  // 0: no clipping
 };
 
-// The parameter schema of ddqn-v1, with defaults, bounds and documentation.
-ParamSchema make_schema();
-
-// Reads a Config from parameters that went through the schema.
-Config config_from_params(const Params& params);
+// The parameter schema of ddqn-v1, each parameter bound to its Config field (whose
+// initialiser is the default) with its bounds and documentation.
+const ConfigSchema<Config>& config_schema();
+inline ParamSchema make_schema() { return config_schema().schema(); }
+inline Config config_from_params(const Params& params) { return config_schema().read(params); }
 
 // The factory registered for ddqn-v1; throws std::invalid_argument for a Box action space,
 // an observation space it cannot read, or an image too small for the convolution.

@@ -45,54 +45,36 @@ void check_spec(const EnvSpec& spec) {
 
 // ---- parameters ---------------------------------------------------------------------
 
-ParamSchema make_schema() {
-  ParamSchema s;
-  s.add_int("hidden", 256, "units in each hidden layer of the critics (and the actor)").range(1, 8192);
-  s.add_int("layers", 2, "number of hidden layers (ReLU) of the critics (and the actor)").range(1, 16);
-  s.add_real("lr", 1e-3, "Adam learning rate of both critics").range(1e-9, 1.0);
-  s.add_real("actor_lr", 1e-3, "Adam learning rate of the actor (policy = \"actor\" only)").range(1e-9, 1.0);
-  s.add_real("gamma", 0.99, "discount factor").range(0.0, 1.0);
-  s.add_real("tau", 0.005, "polyak factor of the soft target updates: target += tau (online - target)")
-      .range(0.0, 1.0);
-  s.add_int("policy_delay", 2, "critic steps per target update (and actor step)").range(1, 1000000);
-  s.add_real("target_noise", 0.2, "std of the Gaussian smoothing noise on the target action (normalised units)")
-      .range(0.0, 10.0);
-  s.add_real("target_noise_clip", 0.5, "the smoothing noise is clipped to +-this (normalised units)")
-      .range(0.0, 10.0);
-  s.add_int("cem_samples", 64, "CEM candidates per state and iteration").range(1, 65536);
-  s.add_int("cem_elites", 6, "CEM elites that refit the sampling Gaussian (at most cem_samples)").range(1, 65536);
-  s.add_int("cem_iterations", 2, "CEM iterations").range(1, 1000);
-  s.add_string("policy", "cem", "\"cem\": CEM over Q1 (QT-Opt/CGP); \"actor\": a tanh actor network (plain TD3)")
-      .one_of({"cem", "actor"});
-  return s;
-}
-
-Config config_from_params(const Params& p) {
-  Config c;
-  c.hidden = static_cast<int>(p.get_int("hidden"));
-  c.layers = static_cast<int>(p.get_int("layers"));
-  c.lr = static_cast<float>(p.get_real("lr"));
-  c.actor_lr = static_cast<float>(p.get_real("actor_lr"));
-  c.gamma = static_cast<float>(p.get_real("gamma"));
-  c.tau = static_cast<float>(p.get_real("tau"));
-  c.policy_delay = static_cast<int>(p.get_int("policy_delay"));
-  c.target_noise = static_cast<float>(p.get_real("target_noise"));
-  c.target_noise_clip = static_cast<float>(p.get_real("target_noise_clip"));
-  c.cem_samples = static_cast<int>(p.get_int("cem_samples"));
-  c.cem_elites = static_cast<int>(p.get_int("cem_elites"));
-  c.cem_iterations = static_cast<int>(p.get_int("cem_iterations"));
-  const std::string& policy = p.get_string("policy");
-  if (policy == "cem") {
-    c.policy = PolicyKind::cem;
-  } else if (policy == "actor") {
-    c.policy = PolicyKind::actor;
-  } else {
-    throw ParamError("policy", "policy must be \"cem\" or \"actor\", got \"" + policy + "\"");
-  }
-  if (c.cem_elites > c.cem_samples)
-    throw ParamError("cem_elites", "cem_elites (" + std::to_string(c.cem_elites) + ") must not exceed cem_samples (" +
-                                       std::to_string(c.cem_samples) + ")");
-  return c;
+const ConfigSchema<Config>& config_schema() {
+  static const ConfigSchema<Config> schema = [] {
+    ConfigSchema<Config> s;
+    s.add("hidden", &Config::hidden, "units in each hidden layer of the critics (and the actor)").range(1, 8192);
+    s.add("layers", &Config::layers, "number of hidden layers (ReLU) of the critics (and the actor)").range(1, 16);
+    s.add("lr", &Config::lr, "Adam learning rate of both critics").range(1e-9, 1.0);
+    s.add("actor_lr", &Config::actor_lr, "Adam learning rate of the actor (policy = \"actor\" only)").range(1e-9, 1.0);
+    s.add("gamma", &Config::gamma, "discount factor").range(0.0, 1.0);
+    s.add("tau", &Config::tau, "polyak factor of the soft target updates: target += tau (online - target)")
+        .range(0.0, 1.0);
+    s.add("policy_delay", &Config::policy_delay, "critic steps per target update (and actor step)").range(1, 1000000);
+    s.add("target_noise", &Config::target_noise,
+          "std of the Gaussian smoothing noise on the target action (normalised units)")
+        .range(0.0, 10.0);
+    s.add("target_noise_clip", &Config::target_noise_clip, "the smoothing noise is clipped to +-this (normalised units)")
+        .range(0.0, 10.0);
+    s.add("cem_samples", &Config::cem_samples, "CEM candidates per state and iteration").range(1, 65536);
+    s.add("cem_elites", &Config::cem_elites, "CEM elites that refit the sampling Gaussian (at most cem_samples)")
+        .range(1, 65536);
+    s.add("cem_iterations", &Config::cem_iterations, "CEM iterations").range(1, 1000);
+    s.add_choice("policy", &Config::policy, {{"cem", PolicyKind::cem}, {"actor", PolicyKind::actor}},
+                 "\"cem\": CEM over Q1 (QT-Opt/CGP); \"actor\": a tanh actor network (plain TD3)");
+    s.check([](const Config& c) {
+      if (c.cem_elites > c.cem_samples)
+        throw ParamError("cem_elites", "cem_elites (" + std::to_string(c.cem_elites) +
+                                           ") must not exceed cem_samples (" + std::to_string(c.cem_samples) + ")");
+    });
+    return s;
+  }();
+  return schema;
 }
 
 std::unique_ptr<Learner> make_learner(const Params& params, const LearnerContext& ctx) {

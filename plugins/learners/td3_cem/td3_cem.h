@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "xplore/config_schema.h"
 #include "xplore/learner.h"
 #include "xplore/nn/cem.h"
 #include "xplore/nn/mlp.h"
@@ -40,12 +41,12 @@ struct Config {
   PolicyKind policy = PolicyKind::cem;
 };
 
-// The parameter schema of td3_cem-v1, with defaults, bounds and documentation.
-ParamSchema make_schema();
-
-// Reads a Config from parameters that went through the schema; throws ParamError for
-// combinations the schema cannot express (more elites than samples).
-Config config_from_params(const Params& params);
+// The parameter schema of td3_cem-v1, each parameter bound to its Config field (whose
+// initialiser is the default) with its bounds and documentation; reading throws
+// ParamError for combinations a range cannot express (more elites than samples).
+const ConfigSchema<Config>& config_schema();
+inline ParamSchema make_schema() { return config_schema().schema(); }
+inline Config config_from_params(const Params& params) { return config_schema().read(params); }
 
 // The factory registered for td3_cem-v1; throws std::invalid_argument for a non-Box
 // action space or unusable bounds.

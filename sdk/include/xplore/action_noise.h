@@ -9,9 +9,11 @@
 #include <string>
 
 #include "xplore/archive.h"
+#include "xplore/config_schema.h"
 #include "xplore/learner.h"
 #include "xplore/metrics.h"
 #include "xplore/params.h"
+#include "xplore/pimpl.h"
 #include "xplore/rng.h"
 #include "xplore/space.h"
 
@@ -37,13 +39,17 @@ struct NoiseConfig {
 // epsilon-greedy for Discrete ones, epsilon decaying linearly over act() calls.
 class ActionNoise {
  public:
-  // Adds the noise parameters (noise, sigma, epsilon, epsilon_final, decay_start,
-  // decay_steps, random_steps) to a schema.
-  static void add_to_schema(ParamSchema& schema);
-  // Reads them from validated parameters; throws ParamError when epsilon_final > epsilon.
-  static NoiseConfig config_from(const Params& p);
+  // The noise parameters (noise, sigma, epsilon, epsilon_final, decay_start, decay_steps,
+  // random_steps), bound to NoiseConfig's fields: an explorer includes them in its own
+  // schema. Reading refuses epsilon_final > epsilon.
+  static const ConfigSchema<NoiseConfig>& config_schema();
 
-  ActionNoise() = default;
+  ActionNoise();
+  ActionNoise(const ActionNoise& other);
+  ActionNoise& operator=(const ActionNoise& other);
+  ActionNoise(ActionNoise&& other) noexcept;
+  ActionNoise& operator=(ActionNoise&& other) noexcept;
+  ~ActionNoise();
   // Noise over `learner`'s greedy actions in `action_space`, drawing from `rng`.
   ActionNoise(NoiseConfig config, const Space& action_space, Learner* learner, Rng rng);
 
@@ -53,9 +59,9 @@ class ActionNoise {
   // epsilon after `step` behaviour steps.
   double epsilon_at(std::uint64_t step) const;
   // Behaviour steps taken so far.
-  std::uint64_t steps() const { return steps_; }
+  std::uint64_t steps() const;
   // True when the epsilon schedule drives the noise (discrete, or continuous "uniform").
-  bool uses_epsilon() const { return discrete_ || config_.noise == Noise::uniform; }
+  bool uses_epsilon() const;
   // A name for the mode, stored in checkpoints so a mismatched load fails.
   std::string mode_name() const;
 
@@ -72,13 +78,8 @@ class ActionNoise {
  private:
   void random_action(std::span<float> action);
 
-  NoiseConfig config_;
-  Space action_space_;
-  bool discrete_ = false;
-  Learner* learner_ = nullptr;
-  Rng rng_;
-  std::uint64_t steps_ = 0;
-  std::uint64_t window_steps_ = 0, window_random_ = 0;  // since the last report
+  struct Impl;  // the schedule, the stream and the counters (src/action_noise.cc)
+  Pimpl<Impl> impl_;
 };
 
 }  // namespace xplore

@@ -47,12 +47,13 @@ class ParamSchema {
   ParamSpec& add_string(std::string name, std::string def, std::string doc);
   // A free-form table, validated by whoever consumes it.
   ParamSpec& add_table(std::string name, std::string doc);
+  // A spec declared elsewhere (another schema's); throws on a name declared twice.
+  ParamSpec& add_spec(ParamSpec spec);
 
   const std::vector<ParamSpec>& specs() const { return specs_; }
   const ParamSpec* find(const std::string& name) const;
 
  private:
-  ParamSpec& add(ParamSpec s);
   std::vector<ParamSpec> specs_;
 };
 

@@ -9,6 +9,7 @@
 
 #include "xplore/archive.h"
 #include "xplore/batch.h"
+#include "xplore/pimpl.h"
 #include "xplore/rng.h"
 
 namespace xplore {
@@ -16,6 +17,11 @@ namespace xplore {
 class ReplayBuffer {
  public:
   ReplayBuffer(std::size_t capacity, std::size_t obs_dim, std::size_t act_dim);
+  ReplayBuffer(const ReplayBuffer& other);
+  ReplayBuffer& operator=(const ReplayBuffer& other);
+  ReplayBuffer(ReplayBuffer&& other) noexcept;
+  ReplayBuffer& operator=(ReplayBuffer&& other) noexcept;
+  ~ReplayBuffer();
 
   // Bytes the buffer holds at full capacity (allocated up front by the constructor).
   static std::size_t bytes_for(std::size_t capacity, std::size_t obs_dim, std::size_t act_dim);
@@ -23,12 +29,12 @@ class ReplayBuffer {
   void add(std::span<const float> obs, std::span<const float> action, float reward,
            std::span<const float> next_obs, bool terminated);
 
-  std::size_t size() const { return size_; }
-  std::size_t capacity() const { return capacity_; }
-  std::size_t obs_dim() const { return obs_dim_; }
-  std::size_t act_dim() const { return act_dim_; }
+  std::size_t size() const;
+  std::size_t capacity() const;
+  std::size_t obs_dim() const;
+  std::size_t act_dim() const;
   // Transitions ever added (keeps counting past capacity).
-  std::uint64_t total_added() const { return total_; }
+  std::uint64_t total_added() const;
 
   // Writes `count` uniformly drawn transitions into rows [first, first+count) of `batch`.
   // The batch must already have this buffer's dimensions; the buffer must not be empty.
@@ -38,10 +44,8 @@ class ReplayBuffer {
   void load(const ArchiveReader& in);
 
  private:
-  std::size_t capacity_, obs_dim_, act_dim_;
-  std::size_t size_ = 0, next_ = 0;
-  std::uint64_t total_ = 0;
-  std::vector<float> obs_, action_, reward_, next_obs_, terminated_;
+  struct Impl;  // the ring's columns and counters (src/replay.cc)
+  Pimpl<Impl> impl_;
 };
 
 }  // namespace xplore

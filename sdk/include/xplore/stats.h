@@ -7,12 +7,18 @@
 #include <vector>
 
 #include "xplore/archive.h"
+#include "xplore/pimpl.h"
 
 namespace xplore {
 
 class RunningMeanStd {
  public:
-  RunningMeanStd() = default;
+  RunningMeanStd();
+  RunningMeanStd(const RunningMeanStd& other);
+  RunningMeanStd& operator=(const RunningMeanStd& other);
+  RunningMeanStd(RunningMeanStd&& other) noexcept;
+  RunningMeanStd& operator=(RunningMeanStd&& other) noexcept;
+  ~RunningMeanStd();
   explicit RunningMeanStd(std::size_t dim);
 
   // Adds `rows` samples of dim() values each (row-major): the batch's own mean and
@@ -20,11 +26,11 @@ class RunningMeanStd {
   void update(const float* x, std::size_t rows);
   void update(std::span<const float> one) { update(one.data(), 1); }
 
-  std::size_t dim() const { return mean_.size(); }
-  double count() const { return count_; }
-  std::span<const double> mean() const { return mean_; }
+  std::size_t dim() const;
+  double count() const;
+  std::span<const double> mean() const;
   // Population variance per dimension (0 before two samples).
-  std::span<const double> var() const { return var_; }
+  std::span<const double> var() const;
   double stddev(std::size_t i) const;
 
   // x <- clip((x - mean) / (std + eps), -clip, clip), in place; x holds whole rows.
@@ -34,9 +40,8 @@ class RunningMeanStd {
   void load(const ArchiveReader& in, std::string_view name);
 
  private:
-  std::vector<double> mean_, var_;
-  double count_ = 0;
-  std::vector<double> batch_mean_, batch_m2_;  // update scratch, so a warm update allocates nothing
+  struct Impl;  // the running moments and the update's scratch (src/stats.cc)
+  Pimpl<Impl> impl_;
 };
 
 }  // namespace xplore

@@ -46,56 +46,84 @@ void check_config(std::size_t obs_dim, const RndConfig& c) {
 
 }  // namespace
 
-RndBonus::RndBonus(std::size_t obs_dim, const RndConfig& config, Rng rng)
-    : obs_dim_(obs_dim), config_(config), obs_stats_(obs_dim) {
+struct RndBonus::Impl {
+  std::size_t obs_dim_ = 0;
+  RndConfig config_;
+  nn::Mlp target_, predictor_;
+  nn::Adam optimizer_;
+  RunningMeanStd obs_stats_;
+  std::vector<float> input_, diff_;  // scratch: normalised rows, prediction residuals
+};
+
+RndBonus::RndBonus(const RndBonus&) = default;
+RndBonus& RndBonus::operator=(const RndBonus&) = default;
+RndBonus::RndBonus(RndBonus&&) noexcept = default;
+RndBonus& RndBonus::operator=(RndBonus&&) noexcept = default;
+RndBonus::~RndBonus() = default;
+
+RndBonus::RndBonus(std::size_t obs_dim, const RndConfig& config, Rng rng) {
   check_config(obs_dim, config);
-  target_ = nn::Mlp(layer_sizes(obs_dim, config), nn::Activation::relu);
-  predictor_ = nn::Mlp(layer_sizes(obs_dim, config), nn::Activation::relu);
-  init_network(target_, rng.derive("target"));
-  init_network(predictor_, rng.derive("predictor"));
-  target_.set_threads(std::max(1, config.threads));
-  predictor_.set_threads(std::max(1, config.threads));
+  Impl& self = *impl_;
+  self.obs_dim_ = obs_dim;
+  self.config_ = config;
+  self.obs_stats_ = RunningMeanStd(obs_dim);
+  self.target_ = nn::Mlp(layer_sizes(obs_dim, config), nn::Activation::relu);
+  self.predictor_ = nn::Mlp(layer_sizes(obs_dim, config), nn::Activation::relu);
+  init_network(self.target_, rng.derive("target"));
+  init_network(self.predictor_, rng.derive("predictor"));
+  self.target_.set_threads(std::max(1, config.threads));
+  self.predictor_.set_threads(std::max(1, config.threads));
   nn::AdamConfig adam;
   adam.lr = config.lr;
-  optimizer_ = nn::Adam(predictor_.num_params(), adam);
-  optimizer_.set_threads(config.threads);
+  self.optimizer_ = nn::Adam(self.predictor_.num_params(), adam);
+  self.optimizer_.set_threads(config.threads);
 }
+
+std::size_t RndBonus::obs_dim() const { return impl_->obs_dim_; }
+const RndConfig& RndBonus::config() const { return impl_->config_; }
+const RunningMeanStd& RndBonus::obs_stats() const { return impl_->obs_stats_; }
+const nn::Mlp& RndBonus::target() const { return impl_->target_; }
+const nn::Mlp& RndBonus::predictor() const { return impl_->predictor_; }
+std::uint64_t RndBonus::train_steps() const { return impl_->optimizer_.steps(); }
 
 void RndBonus::observe(std::span<const float> obs) {
-  if (obs.size() != obs_dim_)
-    throw std::invalid_argument("RndBonus::observe: expected " + std::to_string(obs_dim_) + " floats, got " +
+  Impl& self = *impl_;
+  if (obs.size() != self.obs_dim_)
+    throw std::invalid_argument("RndBonus::observe: expected " + std::to_string(self.obs_dim_) + " floats, got " +
                                 std::to_string(obs.size()));
-  obs_stats_.update(obs.data(), 1);
+  self.obs_stats_.update(obs.data(), 1);
 }
 
-void RndBonus::observe(const float* obs, std::size_t rows) { obs_stats_.update(obs, rows); }
+void RndBonus::observe(const float* obs, std::size_t rows) { impl_->obs_stats_.update(obs, rows); }
 
 void RndBonus::normalize(const float* obs, std::size_t rows, float* out) const {
-  const std::size_t n = rows * obs_dim_;
+  const Impl& self = *impl_;
+  const std::size_t n = rows * self.obs_dim_;
   std::copy(obs, obs + n, out);
-  if (n) obs_stats_.normalize({out, n}, config_.obs_clip);
+  if (n) self.obs_stats_.normalize({out, n}, self.config_.obs_clip);
 }
 
 void RndBonus::run(const float* obs, std::size_t rows) {
-  const std::size_t in = rows * obs_dim_;
-  const std::size_t out = rows * static_cast<std::size_t>(config_.output);
-  if (input_.size() < in) input_.resize(in);
-  if (diff_.size() < out) diff_.resize(out);
-  normalize(obs, rows, input_.data());
+  Impl& self = *impl_;
+  const std::size_t in = rows * self.obs_dim_;
+  const std::size_t out = rows * static_cast<std::size_t>(self.config_.output);
+  if (self.input_.size() < in) self.input_.resize(in);
+  if (self.diff_.size() < out) self.diff_.resize(out);
+  normalize(obs, rows, self.input_.data());
 
   // the two outputs live in separate networks, so both spans stay valid here
   const int n = static_cast<int>(rows);
-  const std::span<const float> target = target_.forward(input_.data(), n);
-  const std::span<const float> prediction = predictor_.forward(input_.data(), n);
-  for (std::size_t i = 0; i < out; ++i) diff_[i] = prediction[i] - target[i];
+  const std::span<const float> target = self.target_.forward(self.input_.data(), n);
+  const std::span<const float> prediction = self.predictor_.forward(self.input_.data(), n);
+  for (std::size_t i = 0; i < out; ++i) self.diff_[i] = prediction[i] - target[i];
 }
 
 void RndBonus::error(const float* obs, std::size_t rows, float* out) {
   if (rows == 0) return;
   run(obs, rows);
-  const auto width = static_cast<std::size_t>(config_.output);
+  const auto width = static_cast<std::size_t>(impl_->config_.output);
   for (std::size_t r = 0; r < rows; ++r) {
-    const float* d = diff_.data() + r * width;
+    const float* d = impl_->diff_.data() + r * width;
     float sum = 0.0f;
     for (std::size_t i = 0; i < width; ++i) sum += d[i] * d[i];
     out[r] = sum / static_cast<float>(width);
@@ -103,67 +131,91 @@ void RndBonus::error(const float* obs, std::size_t rows, float* out) {
 }
 
 float RndBonus::train(const float* obs, std::size_t rows) {
+  Impl& self = *impl_;
   if (rows == 0) return 0.0f;
   run(obs, rows);
 
   // loss = mean over rows and outputs of diff^2; dL/dprediction = 2 diff / (rows x width)
-  const std::size_t out = rows * static_cast<std::size_t>(config_.output);
+  const std::size_t out = rows * static_cast<std::size_t>(self.config_.output);
   const float grad_scale = 2.0f / static_cast<float>(out);
   double loss = 0.0;
   for (std::size_t i = 0; i < out; ++i) {
-    loss += static_cast<double>(diff_[i]) * diff_[i];
-    diff_[i] *= grad_scale;
+    loss += static_cast<double>(self.diff_[i]) * self.diff_[i];
+    self.diff_[i] *= grad_scale;
   }
-  predictor_.zero_grad();
-  predictor_.backward(diff_.data());
-  optimizer_.step(predictor_.params(), predictor_.grads());
+  self.predictor_.zero_grad();
+  self.predictor_.backward(self.diff_.data());
+  self.optimizer_.step(self.predictor_.params(), self.predictor_.grads());
   return static_cast<float>(loss / static_cast<double>(out));
 }
 
 void RndBonus::save(ArchiveWriter& out) const {
-  target_.save(out, "target");
-  predictor_.save(out, "predictor");
-  optimizer_.save(out, "adam");
-  obs_stats_.save(out, "obs_stats");
+  const Impl& self = *impl_;
+  self.target_.save(out, "target");
+  self.predictor_.save(out, "predictor");
+  self.optimizer_.save(out, "adam");
+  self.obs_stats_.save(out, "obs_stats");
 }
 
 void RndBonus::load(const ArchiveReader& in) {
-  target_.load(in, "target");
-  predictor_.load(in, "predictor");
-  optimizer_.load(in, "adam");
-  obs_stats_.load(in, "obs_stats");
+  Impl& self = *impl_;
+  self.target_.load(in, "target");
+  self.predictor_.load(in, "predictor");
+  self.optimizer_.load(in, "adam");
+  self.obs_stats_.load(in, "obs_stats");
 }
 
-IntrinsicReturnScale::IntrinsicReturnScale(int actors, double gamma)
-    : gamma_(gamma), returns_(static_cast<std::size_t>(std::max(actors, 0)), 0.0) {
+struct IntrinsicReturnScale::Impl {
+  double gamma_ = 0.99;
+  std::vector<double> returns_;  // per actor: the discounted intrinsic return of its episode
+  RunningMeanStd stats_{1};
+};
+
+IntrinsicReturnScale::IntrinsicReturnScale() = default;
+IntrinsicReturnScale::IntrinsicReturnScale(const IntrinsicReturnScale&) = default;
+IntrinsicReturnScale& IntrinsicReturnScale::operator=(const IntrinsicReturnScale&) = default;
+IntrinsicReturnScale::IntrinsicReturnScale(IntrinsicReturnScale&&) noexcept = default;
+IntrinsicReturnScale& IntrinsicReturnScale::operator=(IntrinsicReturnScale&&) noexcept = default;
+IntrinsicReturnScale::~IntrinsicReturnScale() = default;
+
+IntrinsicReturnScale::IntrinsicReturnScale(int actors, double gamma) {
   if (actors <= 0) throw std::invalid_argument("IntrinsicReturnScale: expected at least one actor");
   if (!(gamma >= 0.0 && gamma <= 1.0))
     throw std::invalid_argument("IntrinsicReturnScale: gamma must lie in [0, 1], got " + std::to_string(gamma));
+  impl_->gamma_ = gamma;
+  impl_->returns_.assign(static_cast<std::size_t>(actors), 0.0);
 }
 
+double IntrinsicReturnScale::stddev() const { return impl_->stats_.stddev(0); }
+double IntrinsicReturnScale::current_return(int actor) const {
+  return impl_->returns_.at(static_cast<std::size_t>(actor));
+}
+double IntrinsicReturnScale::count() const { return impl_->stats_.count(); }
+
 void IntrinsicReturnScale::add(int actor, double reward, bool episode_end) {
-  double& ret = returns_.at(static_cast<std::size_t>(actor));
-  ret = gamma_ * ret + reward;
+  Impl& self = *impl_;
+  double& ret = self.returns_.at(static_cast<std::size_t>(actor));
+  ret = self.gamma_ * ret + reward;
   const float value = static_cast<float>(ret);
-  stats_.update(&value, 1);
+  self.stats_.update(&value, 1);
   if (episode_end) ret = 0.0;
 }
 
 double IntrinsicReturnScale::scale() const {
-  if (stats_.count() < 2) return 1.0;
-  return stats_.stddev(0) + 1e-8;
+  if (impl_->stats_.count() < 2) return 1.0;
+  return impl_->stats_.stddev(0) + 1e-8;
 }
 
 void IntrinsicReturnScale::save(ArchiveWriter& out, std::string_view name) const {
   ArchiveWriter w = out.scope(name);
-  w.put_doubles("returns", returns_);
-  stats_.save(w, "stats");
+  w.put_doubles("returns", impl_->returns_);
+  impl_->stats_.save(w, "stats");
 }
 
 void IntrinsicReturnScale::load(const ArchiveReader& in, std::string_view name) {
   const ArchiveReader r = in.scope(name);
-  r.get_doubles("returns", returns_);
-  stats_.load(r, "stats");
+  r.get_doubles("returns", impl_->returns_);
+  impl_->stats_.load(r, "stats");
 }
 
 }  // namespace xplore::bonus

@@ -73,7 +73,30 @@ void tanh_into(const float* from, float* to, std::size_t n) {
 
 }  // namespace
 
-Cem::Cem(int action_dim, CemConfig config) : action_dim_(action_dim), config_(config) {
+struct Cem::Impl {
+  int action_dim_ = 0;
+  CemConfig config_;
+  std::vector<float> mean_, std_, raw_, cand_, scores_, best_score_;
+  std::vector<std::vector<int>> orders_;  // per thread: a group's samples by score
+  int threads_ = 1;
+
+  void maximize(int groups, Rng& rng, const CemScoreFn& score, float* out);
+  // the elites of group g after iteration `it`: the best so far into out, and the
+  // Gaussian refitted unless it is the last iteration
+  void select_elites(std::size_t g, int it, bool last, std::vector<int>& order, float* out);
+};
+
+Cem::Cem() = default;
+Cem::Cem(const Cem&) = default;
+Cem& Cem::operator=(const Cem&) = default;
+Cem::Cem(Cem&&) noexcept = default;
+Cem& Cem::operator=(Cem&&) noexcept = default;
+Cem::~Cem() = default;
+
+int Cem::action_dim() const { return impl_->action_dim_; }
+const CemConfig& Cem::config() const { return impl_->config_; }
+
+Cem::Cem(int action_dim, CemConfig config) {
   if (action_dim <= 0)
     throw std::invalid_argument("Cem: action_dim must be positive, got " +
                                 std::to_string(action_dim));
@@ -86,15 +109,19 @@ Cem::Cem(int action_dim, CemConfig config) : action_dim_(action_dim), config_(co
                                 std::to_string(config.iterations));
   if (!(config.init_std > 0.0f) || !(config.min_std >= 0.0f))
     throw std::invalid_argument("Cem: init_std must be positive and min_std non-negative");
+  impl_->action_dim_ = action_dim;
+  impl_->config_ = config;
 }
 
 void Cem::set_threads(int threads) {
   if (threads < 1)
     throw std::invalid_argument("Cem::set_threads: expected at least 1 thread, got " + std::to_string(threads));
-  threads_ = threads;
+  impl_->threads_ = threads;
 }
 
-void Cem::maximize(int groups, Rng& rng, const CemScoreFn& score, float* out) {
+void Cem::maximize(int groups, Rng& rng, const CemScoreFn& score, float* out) { impl_->maximize(groups, rng, score, out); }
+
+void Cem::Impl::maximize(int groups, Rng& rng, const CemScoreFn& score, float* out) {
   if (groups < 0) throw std::invalid_argument("Cem::maximize: negative group count");
   if (groups == 0) return;
   const std::size_t dim = static_cast<std::size_t>(action_dim_);
@@ -156,7 +183,7 @@ void Cem::maximize(int groups, Rng& rng, const CemScoreFn& score, float* out) {
   }
 }
 
-void Cem::select_elites(std::size_t g, int it, bool last, std::vector<int>& order, float* out) {
+void Cem::Impl::select_elites(std::size_t g, int it, bool last, std::vector<int>& order, float* out) {
   const std::size_t dim = static_cast<std::size_t>(action_dim_);
   const std::size_t samples = static_cast<std::size_t>(config_.samples);
   const std::size_t elites = static_cast<std::size_t>(config_.elites);

@@ -207,38 +207,86 @@ std::string describe_u64(const std::vector<std::uint64_t>& s) {
          std::to_string(s[3]) + " " + std::to_string(s[4]) + "x" + std::to_string(s[4]) + "/" + std::to_string(s[5]);
 }
 
+// the filters' floats: filters rows of kernel * kernel * channels
+std::size_t weight_size(const ConvShape& s) { return static_cast<std::size_t>(s.filters) * s.patch_dim(); }
+
 }  // namespace
 
 std::string describe(const ConvShape& shape) { return describe_u64(shape_u64(shape)); }
 
-Conv2d::Conv2d(const ConvShape& shape, Activation activation) : shape_(shape), activation_(activation) {
-  const ConvShape& s = shape_;
+struct Conv2d::Impl {
+  ConvShape shape_;
+  Activation activation_ = Activation::identity;
+  std::vector<float> params_, grads_;
+  int rows_ = -1;                // images of the last forward; -1 before any
+  int threads_ = 1;
+  int reserved_rows_ = 0;        // every buffer below holds this many images' worth
+  std::vector<float> patches_;   // (rows * out pixels) x patch_dim, the im2col of the input
+  std::vector<float> out_;       // (rows * out pixels) x filters, the layer output
+  std::vector<float> delta_;     // backward: dL/d(pre-activation), like out_
+  std::vector<float> dpatches_;  // backward: dL/dpatches, like patches_
+  std::vector<float> dweight_t_; // backward: dL/dW transposed (patch_dim x filters)
+  std::vector<float> gemm_ws_;   // packing blocks for the matrix products
+};
+
+Conv2d::Conv2d() = default;
+Conv2d::Conv2d(const Conv2d&) = default;
+Conv2d& Conv2d::operator=(const Conv2d&) = default;
+Conv2d::Conv2d(Conv2d&&) noexcept = default;
+Conv2d& Conv2d::operator=(Conv2d&&) noexcept = default;
+Conv2d::~Conv2d() = default;
+
+Conv2d::Conv2d(const ConvShape& shape, Activation activation) {
+  const ConvShape& s = shape;
   if (s.height <= 0 || s.width <= 0 || s.channels <= 0 || s.filters <= 0 || s.kernel <= 0 || s.stride <= 0)
     throw std::invalid_argument("Conv2d: every size must be positive, got " + describe(s));
   if (s.kernel > s.height || s.kernel > s.width)
     throw std::invalid_argument("Conv2d: a " + std::to_string(s.kernel) + "x" + std::to_string(s.kernel) +
                                 " kernel does not fit in a " + std::to_string(s.height) + "x" +
                                 std::to_string(s.width) + " image ('valid' padding)");
-  params_.assign(weight_size() + static_cast<std::size_t>(s.filters), 0.0f);
-  grads_.assign(params_.size(), 0.0f);
-  dweight_t_.assign(weight_size(), 0.0f);
+  Impl& d = *impl_;
+  d.shape_ = shape;
+  d.activation_ = activation;
+  d.params_.assign(weight_size(s) + static_cast<std::size_t>(s.filters), 0.0f);
+  d.grads_.assign(d.params_.size(), 0.0f);
+  d.dweight_t_.assign(weight_size(s), 0.0f);
 }
 
+const ConvShape& Conv2d::shape() const { return impl_->shape_; }
+Activation Conv2d::activation() const { return impl_->activation_; }
+int Conv2d::input_dim() const { return impl_->shape_.input_dim(); }
+int Conv2d::output_dim() const { return impl_->shape_.output_dim(); }
+std::size_t Conv2d::num_params() const { return impl_->params_.size(); }
+std::span<float> Conv2d::params() { return impl_->params_; }
+std::span<const float> Conv2d::params() const { return impl_->params_; }
+std::span<float> Conv2d::grads() { return impl_->grads_; }
+std::span<const float> Conv2d::grads() const { return impl_->grads_; }
+std::span<float> Conv2d::weight() {
+  Impl& self = *impl_;
+  return std::span<float>(self.params_).first(self.params_.empty() ? 0 : weight_size(self.shape_));
+}
+std::span<float> Conv2d::bias() {
+  Impl& self = *impl_;
+  return std::span<float>(self.params_).subspan(self.params_.empty() ? 0 : weight_size(self.shape_));
+}
+int Conv2d::threads() const { return impl_->threads_; }
+
 void Conv2d::init(Rng& rng) {
-  const float bound = 1.0f / std::sqrt(static_cast<float>(shape_.patch_dim()));
+  const float bound = 1.0f / std::sqrt(static_cast<float>(impl_->shape_.patch_dim()));
   for (float& w : weight()) w = rng.uniform(-bound, bound);
   for (float& b : bias()) b = rng.uniform(-bound, bound);
 }
 
 void Conv2d::reserve(int rows) {
-  if (rows <= reserved_rows_) return;
-  const Index per_image = static_cast<Index>(shape_.out_height()) * shape_.out_width();
-  const Index d = shape_.patch_dim(), f = shape_.filters;
+  Impl& self = *impl_;
+  if (rows <= self.reserved_rows_) return;
+  const Index per_image = static_cast<Index>(self.shape_.out_height()) * self.shape_.out_width();
+  const Index d = self.shape_.patch_dim(), f = self.shape_.filters;
   const Index pixels = static_cast<Index>(rows) * per_image;
-  grow(patches_, static_cast<std::size_t>(pixels * d));
-  grow(dpatches_, static_cast<std::size_t>(pixels * d));
-  grow(out_, static_cast<std::size_t>(pixels * f));
-  grow(delta_, static_cast<std::size_t>(pixels * f));
+  grow(self.patches_, static_cast<std::size_t>(pixels * d));
+  grow(self.dpatches_, static_cast<std::size_t>(pixels * d));
+  grow(self.out_, static_cast<std::size_t>(pixels * f));
+  grow(self.delta_, static_cast<std::size_t>(pixels * f));
   // the three products of forward and backward, as gemm_add sees them, at every batch size
   // up to rows (a kernel's workspace need not grow monotonically with the problem)
   std::size_t ws = 0;
@@ -248,106 +296,112 @@ void Conv2d::reserve(int rows) {
     if (!is_gemv(d, f, true, false, d, f, f)) ws = std::max(ws, gemm_workspace(d, f, m, false));
     if (!is_gemv(m, d, false, false, f, d, d)) ws = std::max(ws, gemm_workspace(m, d, f, false));
   }
-  grow(gemm_ws_, ws);
-  reserved_rows_ = rows;
+  grow(self.gemm_ws_, ws);
+  self.reserved_rows_ = rows;
 }
 
 std::span<const float> Conv2d::forward(const float* x, int rows) {
-  if (params_.empty()) throw std::logic_error("Conv2d::forward: the layer has no shape");
+  Impl& self = *impl_;
+  if (self.params_.empty()) throw std::logic_error("Conv2d::forward: the layer has no shape");
   if (rows < 0) throw std::invalid_argument("Conv2d::forward: negative row count");
-  rows_ = rows;
-  const ConvShape& s = shape_;
+  self.rows_ = rows;
+  const ConvShape& s = self.shape_;
   const Index oh = s.out_height(), ow = s.out_width(), d = s.patch_dim(), f = s.filters;
   const Index pixels = static_cast<Index>(rows) * oh * ow;
   reserve(rows);
 
-  im2col(s, x, rows, patches_.data());
+  im2col(s, x, rows, self.patches_.data());
 
   // out = patches W^T + b, one product for the whole batch
-  float* y = out_.data();
-  const float* b = params_.data() + weight_size();
+  float* y = self.out_.data();
+  const float* b = self.params_.data() + weight_size(self.shape_);
   fill_bias(b, pixels, f, y);
-  gemm_add(pixels, f, d, patches_.data(), d, false, params_.data(), d, true, y, f, gemm_ws_, threads_);
+  gemm_add(pixels, f, d, self.patches_.data(), d, false, self.params_.data(), d, true, y, f, self.gemm_ws_, self.threads_);
   const std::size_t n_out = static_cast<std::size_t>(pixels * f);
-  apply_activation(activation_, {y, n_out});
+  apply_activation(self.activation_, {y, n_out});
   return {y, n_out};
 }
 
 void Conv2d::backward(const float* dy, float* dx) {
-  if (rows_ < 0) throw std::logic_error("Conv2d::backward: no forward pass to go back through");
-  if (rows_ == 0) return;
-  const ConvShape& s = shape_;
+  Impl& self = *impl_;
+  if (self.rows_ < 0) throw std::logic_error("Conv2d::backward: no forward pass to go back through");
+  if (self.rows_ == 0) return;
+  const ConvShape& s = self.shape_;
   const Index oh = s.out_height(), ow = s.out_width(), d = s.patch_dim(), f = s.filters;
-  const Index pixels = static_cast<Index>(rows_) * oh * ow;
+  const Index pixels = static_cast<Index>(self.rows_) * oh * ow;
   const std::size_t n_out = static_cast<std::size_t>(pixels * f);
 
   // delta = dL/d(pre-activation), one row of filters per output pixel
-  derivative_times(activation_, delta_.data(), dy, out_.data(), n_out);
+  derivative_times(self.activation_, self.delta_.data(), dy, self.out_.data(), n_out);
 
   // dW += delta^T patches, computed as its transpose patches^T delta (patch_dim x filters),
   // which suits Eigen's kernel better (measured about 15% faster on MinAtar's shapes), then
   // added into the filters-major gradient; db += column sums of delta
-  std::fill(dweight_t_.begin(), dweight_t_.end(), 0.0f);
-  gemm_add(d, f, pixels, patches_.data(), d, true, delta_.data(), f, false, dweight_t_.data(), f, gemm_ws_, threads_);
-  float* dw = grads_.data();
+  std::fill(self.dweight_t_.begin(), self.dweight_t_.end(), 0.0f);
+  gemm_add(d, f, pixels, self.patches_.data(), d, true, self.delta_.data(), f, false, self.dweight_t_.data(), f, self.gemm_ws_, self.threads_);
+  float* dw = self.grads_.data();
   for (Index k = 0; k < f; ++k)
-    for (Index j = 0; j < d; ++j) dw[k * d + j] += dweight_t_[static_cast<std::size_t>(j * f + k)];
-  add_column_sums(delta_.data(), pixels, f, grads_.data() + weight_size());
+    for (Index j = 0; j < d; ++j) dw[k * d + j] += self.dweight_t_[static_cast<std::size_t>(j * f + k)];
+  add_column_sums(self.delta_.data(), pixels, f, self.grads_.data() + weight_size(self.shape_));
   if (!dx) return;
 
   // dpatches = delta W, then col2im: every patch value adds back into the pixel it came from
-  std::fill_n(dpatches_.data(), static_cast<std::size_t>(pixels * d), 0.0f);
-  gemm_add(pixels, d, f, delta_.data(), f, false, params_.data(), d, false, dpatches_.data(), d, gemm_ws_, threads_);
-  col2im(s, dpatches_.data(), rows_, dx);
+  std::fill_n(self.dpatches_.data(), static_cast<std::size_t>(pixels * d), 0.0f);
+  gemm_add(pixels, d, f, self.delta_.data(), f, false, self.params_.data(), d, false, self.dpatches_.data(), d, self.gemm_ws_, self.threads_);
+  col2im(s, self.dpatches_.data(), self.rows_, dx);
 }
 
-void Conv2d::zero_grad() { std::fill(grads_.begin(), grads_.end(), 0.0f); }
+void Conv2d::zero_grad() { std::fill(impl_->grads_.begin(), impl_->grads_.end(), 0.0f); }
 
 void Conv2d::set_threads(int threads) {
   if (threads < 1)
     throw std::invalid_argument("Conv2d::set_threads: expected at least 1 thread, got " + std::to_string(threads));
-  threads_ = threads;
+  impl_->threads_ = threads;
 }
 
 void Conv2d::copy_from(const Conv2d& src) {
-  if (!(src.shape_ == shape_))
-    throw std::invalid_argument("Conv2d::copy_from: shapes differ (" + describe(shape_) + " vs " +
-                                describe(src.shape_) + ")");
-  std::copy(src.params_.begin(), src.params_.end(), params_.begin());
+  Impl& self = *impl_;
+  if (!(src.impl_->shape_ == self.shape_))
+    throw std::invalid_argument("Conv2d::copy_from: shapes differ (" + describe(self.shape_) + " vs " +
+                                describe(src.impl_->shape_) + ")");
+  std::copy(src.impl_->params_.begin(), src.impl_->params_.end(), self.params_.begin());
 }
 
 void Conv2d::soft_update_from(const Conv2d& src, float tau) {
-  if (!(src.shape_ == shape_))
-    throw std::invalid_argument("Conv2d::soft_update_from: shapes differ (" + describe(shape_) + " vs " +
-                                describe(src.shape_) + ")");
+  Impl& self = *impl_;
+  if (!(src.impl_->shape_ == self.shape_))
+    throw std::invalid_argument("Conv2d::soft_update_from: shapes differ (" + describe(self.shape_) + " vs " +
+                                describe(src.impl_->shape_) + ")");
   const float keep = 1.0f - tau;
-  const float* from = src.params_.data();
-  float* to = params_.data();
-  for (std::size_t i = 0; i < params_.size(); ++i) to[i] = keep * to[i] + tau * from[i];
+  const float* from = src.impl_->params_.data();
+  float* to = self.params_.data();
+  for (std::size_t i = 0; i < self.params_.size(); ++i) to[i] = keep * to[i] + tau * from[i];
 }
 
 void Conv2d::save(ArchiveWriter& out, std::string_view name) const {
+  const Impl& self = *impl_;
   ArchiveWriter w = out.scope(name);
-  w.put_u64s("shape", shape_u64(shape_));
-  w.put_u64("activation", static_cast<std::uint64_t>(activation_));
-  w.put_floats("params", params_);
+  w.put_u64s("shape", shape_u64(self.shape_));
+  w.put_u64("activation", static_cast<std::uint64_t>(self.activation_));
+  w.put_floats("params", self.params_);
 }
 
 void Conv2d::load(const ArchiveReader& in, std::string_view name) {
+  Impl& self = *impl_;
   const ArchiveReader r = in.scope(name);
   std::vector<std::uint64_t> stored(6);
   r.get_u64s("shape", stored);
-  const std::vector<std::uint64_t> mine = shape_u64(shape_);
+  const std::vector<std::uint64_t> mine = shape_u64(self.shape_);
   if (stored != mine)
     throw ArchiveError("Conv2d '" + std::string(name) + "': checkpoint holds a " + describe_u64(stored) +
                        " convolution, this layer is " + describe_u64(mine));
-  if (r.get_u64("activation") != static_cast<std::uint64_t>(activation_))
+  if (r.get_u64("activation") != static_cast<std::uint64_t>(self.activation_))
     throw ArchiveError("Conv2d '" + std::string(name) + "': checkpoint activation differs from this layer's");
-  r.get_floats("params", params_);
+  r.get_floats("params", self.params_);
 
   // the state of an earlier forward no longer matches the parameters
   zero_grad();
-  rows_ = -1;
+  self.rows_ = -1;
 }
 
 }  // namespace xplore::nn

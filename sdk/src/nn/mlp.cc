@@ -164,12 +164,9 @@ struct Mlp::Impl {
   std::vector<float> gemm_ws_;               // transposed weights for the matrix products
 };
 
-Mlp::Mlp() : impl_(std::make_unique<Impl>()) {}
-Mlp::Mlp(const Mlp& other) : impl_(std::make_unique<Impl>(*other.impl_)) {}
-Mlp& Mlp::operator=(const Mlp& other) {
-  if (this != &other) impl_ = std::make_unique<Impl>(*other.impl_);
-  return *this;
-}
+Mlp::Mlp() = default;
+Mlp::Mlp(const Mlp& other) = default;
+Mlp& Mlp::operator=(const Mlp& other) = default;
 Mlp::Mlp(Mlp&& other) noexcept = default;
 Mlp& Mlp::operator=(Mlp&& other) noexcept = default;
 Mlp::~Mlp() = default;
@@ -184,7 +181,7 @@ std::span<float> Mlp::grads() { return impl_->grads_; }
 std::span<const float> Mlp::grads() const { return impl_->grads_; }
 int Mlp::threads() const { return impl_->threads_; }
 
-Mlp::Mlp(std::vector<int> sizes, Activation hidden, Activation output) : impl_(std::make_unique<Impl>()) {
+Mlp::Mlp(std::vector<int> sizes, Activation hidden, Activation output) : impl_() {
   impl_->sizes_ = std::move(sizes);
   impl_->hidden_ = hidden;
   impl_->output_ = output;

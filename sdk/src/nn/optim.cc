@@ -122,118 +122,157 @@ struct AdamStep {
 
 }  // namespace
 
+struct Adam::Impl {
+  AdamConfig config_;
+  std::vector<float> m_, v_;  // first and second moments
+  std::uint64_t t_ = 0;
+  int threads_ = 1;
+};
+
+Adam::Adam() = default;
+Adam::Adam(const Adam&) = default;
+Adam& Adam::operator=(const Adam&) = default;
+Adam::Adam(Adam&&) noexcept = default;
+Adam& Adam::operator=(Adam&&) noexcept = default;
+Adam::~Adam() = default;
+
 Adam::Adam(std::size_t num_params, AdamConfig config)
-    : config_(config), m_(num_params, 0.0f), v_(num_params, 0.0f) {}
+    : impl_(std::in_place, Impl{config, std::vector<float>(num_params, 0.0f), std::vector<float>(num_params, 0.0f)}) {}
+
+const AdamConfig& Adam::config() const { return impl_->config_; }
+void Adam::set_threads(int threads) { impl_->threads_ = threads < 1 ? 1 : threads; }
+std::uint64_t Adam::steps() const { return impl_->t_; }
 
 void Adam::step(std::span<float> params, std::span<const float> grads) {
-  check_sizes("Adam::step", m_.size(), params.size(), grads.size());
-  ++t_;
+  Impl& d = *impl_;
+  check_sizes("Adam::step", d.m_.size(), params.size(), grads.size());
+  ++d.t_;
   // bias corrections in double, as PyTorch computes them on the host
-  const double t = static_cast<double>(t_);
-  const double correction1 = 1.0 - std::pow(static_cast<double>(config_.beta1), t);
-  const double correction2 = 1.0 - std::pow(static_cast<double>(config_.beta2), t);
-  const auto step_size = static_cast<float>(config_.lr / correction1);
+  const double t = static_cast<double>(d.t_);
+  const double correction1 = 1.0 - std::pow(static_cast<double>(d.config_.beta1), t);
+  const double correction2 = 1.0 - std::pow(static_cast<double>(d.config_.beta2), t);
+  const auto step_size = static_cast<float>(d.config_.lr / correction1);
   const auto sqrt_correction2 = static_cast<float>(std::sqrt(correction2));
 
-  const float b1 = config_.beta1, b2 = config_.beta2, eps = config_.eps;
+  const float b1 = d.config_.beta1, b2 = d.config_.beta2, eps = d.config_.eps;
 #if defined(__x86_64__)
   if (active_isa() != Isa::baseline) {
     // parts of 4096 parameters (a multiple of 16), shared among the threads; each part runs
     // in a function of its own over restrict pointers and values, so the loop keeps its
     // constants in registers (a closure over references reloaded them all every 16 values,
     // which made the step 2.5x slower)
-    const AdamStep job{b1, b2, step_size, sqrt_correction2, eps, params.data(), grads.data(), m_.data(), v_.data()};
-    const std::size_t n = m_.size();
+    const AdamStep job{b1, b2, step_size, sqrt_correction2, eps, params.data(), grads.data(), d.m_.data(), d.v_.data()};
+    const std::size_t n = d.m_.size();
     constexpr std::size_t kPart = 4096;
     auto part = [&](int index, int) {
       const std::size_t begin = static_cast<std::size_t>(index) * kPart;
       if (active_isa() == Isa::avx512) adam_range_avx512(job, begin, std::min(n, begin + kPart));
       else adam_range_avx2(job, begin, std::min(n, begin + kPart));
     };
-    detail::parallel_for(n >= 4 * kPart ? threads_ : 1, static_cast<int>((n + kPart - 1) / kPart), part);
+    detail::parallel_for(n >= 4 * kPart ? d.threads_ : 1, static_cast<int>((n + kPart - 1) / kPart), part);
     return;
   }
 #endif
   Block p, g, m, v;
-  for (std::size_t i = 0; i < m_.size(); i += kBlock) {
-    const std::size_t len = std::min(kBlock, m_.size() - i);
+  for (std::size_t i = 0; i < d.m_.size(); i += kBlock) {
+    const std::size_t len = std::min(kBlock, d.m_.size() - i);
     load_block(p, params.data() + i, len);
     load_block(g, grads.data() + i, len);
-    load_block(m, m_.data() + i, len);
-    load_block(v, v_.data() + i, len);
+    load_block(m, d.m_.data() + i, len);
+    load_block(v, d.v_.data() + i, len);
     m = b1 * m + (1.0f - b1) * g;
     v = b2 * v + (1.0f - b2) * g.square();
     p -= step_size * m / (detail::sqrt_exact(v) / sqrt_correction2 + eps);
     store_block(p, params.data() + i, len);
-    store_block(m, m_.data() + i, len);
-    store_block(v, v_.data() + i, len);
+    store_block(m, d.m_.data() + i, len);
+    store_block(v, d.v_.data() + i, len);
   }
 }
 
 void Adam::save(ArchiveWriter& out, std::string_view name) const {
+  const Impl& d = *impl_;
   ArchiveWriter w = out.scope(name);
-  w.put_floats("m", m_);
-  w.put_floats("v", v_);
-  w.put_u64("step", t_);
+  w.put_floats("m", d.m_);
+  w.put_floats("v", d.v_);
+  w.put_u64("step", d.t_);
 }
 
 void Adam::load(const ArchiveReader& in, std::string_view name) {
+  Impl& d = *impl_;
   const ArchiveReader r = in.scope(name);
-  r.get_floats("m", m_);
-  r.get_floats("v", v_);
-  t_ = r.get_u64("step");
+  r.get_floats("m", d.m_);
+  r.get_floats("v", d.v_);
+  d.t_ = r.get_u64("step");
 }
 
+struct RmsProp::Impl {
+  RmsPropConfig config_;
+  std::vector<float> sq_, mean_, mom_;  // squared-gradient and gradient averages, momentum
+};
+
+RmsProp::RmsProp() = default;
+RmsProp::RmsProp(const RmsProp&) = default;
+RmsProp& RmsProp::operator=(const RmsProp&) = default;
+RmsProp::RmsProp(RmsProp&&) noexcept = default;
+RmsProp& RmsProp::operator=(RmsProp&&) noexcept = default;
+RmsProp::~RmsProp() = default;
+
 RmsProp::RmsProp(std::size_t num_params, RmsPropConfig config)
-    : config_(config), sq_(num_params, 0.0f), mean_(num_params, 0.0f), mom_(num_params, 0.0f) {}
+    : impl_(std::in_place, Impl{config, std::vector<float>(num_params, 0.0f), std::vector<float>(num_params, 0.0f),
+                                std::vector<float>(num_params, 0.0f)}) {}
+
+const RmsPropConfig& RmsProp::config() const { return impl_->config_; }
 
 void RmsProp::step(std::span<float> params, std::span<const float> grads) {
-  check_sizes("RmsProp::step", sq_.size(), params.size(), grads.size());
-  const float alpha = config_.decay, lr = config_.lr, eps = config_.eps;
-  const float momentum = config_.momentum;
+  Impl& d = *impl_;
+  check_sizes("RmsProp::step", d.sq_.size(), params.size(), grads.size());
+  const float alpha = d.config_.decay, lr = d.config_.lr, eps = d.config_.eps;
+  const float momentum = d.config_.momentum;
   Block p, g, sq, mean, mom, denom;
-  for (std::size_t i = 0; i < sq_.size(); i += kBlock) {
-    const std::size_t len = std::min(kBlock, sq_.size() - i);
+  for (std::size_t i = 0; i < d.sq_.size(); i += kBlock) {
+    const std::size_t len = std::min(kBlock, d.sq_.size() - i);
     load_block(p, params.data() + i, len);
     load_block(g, grads.data() + i, len);
-    load_block(sq, sq_.data() + i, len);
+    load_block(sq, d.sq_.data() + i, len);
 
     // square_avg = alpha sq + (1 - alpha) g^2; eps goes outside the square root
     sq = alpha * sq + (1.0f - alpha) * g.square();
-    if (config_.centered) {
+    if (d.config_.centered) {
       // centred: sqrt(E[g^2] - E[g]^2); the max(0) only guards rounding below zero
-      load_block(mean, mean_.data() + i, len);
+      load_block(mean, d.mean_.data() + i, len);
       mean = alpha * mean + (1.0f - alpha) * g;
       denom = detail::sqrt_exact((sq - mean.square()).max(0.0f)) + eps;
-      store_block(mean, mean_.data() + i, len);
+      store_block(mean, d.mean_.data() + i, len);
     } else {
       denom = detail::sqrt_exact(sq) + eps;
     }
     if (momentum > 0.0f) {
-      load_block(mom, mom_.data() + i, len);
+      load_block(mom, d.mom_.data() + i, len);
       mom = momentum * mom + g / denom;
       p -= lr * mom;
-      store_block(mom, mom_.data() + i, len);
+      store_block(mom, d.mom_.data() + i, len);
     } else {
       p -= lr * g / denom;
     }
     store_block(p, params.data() + i, len);
-    store_block(sq, sq_.data() + i, len);
+    store_block(sq, d.sq_.data() + i, len);
   }
 }
 
 void RmsProp::save(ArchiveWriter& out, std::string_view name) const {
+  const Impl& d = *impl_;
   ArchiveWriter w = out.scope(name);
-  w.put_floats("square_avg", sq_);
-  w.put_floats("grad_avg", mean_);
-  w.put_floats("momentum", mom_);
+  w.put_floats("square_avg", d.sq_);
+  w.put_floats("grad_avg", d.mean_);
+  w.put_floats("momentum", d.mom_);
 }
 
 void RmsProp::load(const ArchiveReader& in, std::string_view name) {
+  Impl& d = *impl_;
   const ArchiveReader r = in.scope(name);
-  r.get_floats("square_avg", sq_);
-  r.get_floats("grad_avg", mean_);
-  r.get_floats("momentum", mom_);
+  r.get_floats("square_avg", d.sq_);
+  r.get_floats("grad_avg", d.mean_);
+  r.get_floats("momentum", d.mom_);
 }
 
 }  // namespace xplore::nn

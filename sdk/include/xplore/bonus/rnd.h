@@ -19,6 +19,7 @@
 #include "xplore/archive.h"
 #include "xplore/nn/mlp.h"
 #include "xplore/nn/optim.h"
+#include "xplore/pimpl.h"
 #include "xplore/rng.h"
 #include "xplore/stats.h"
 
@@ -45,6 +46,11 @@ class RndBonus {
   // Builds both networks for observations of obs_dim floats; throws std::invalid_argument
   // for a config with non-positive sizes, rate or clip.
   RndBonus(std::size_t obs_dim, const RndConfig& config, Rng rng);
+  RndBonus(const RndBonus& other);
+  RndBonus& operator=(const RndBonus& other);
+  RndBonus(RndBonus&& other) noexcept;
+  RndBonus& operator=(RndBonus&& other) noexcept;
+  ~RndBonus();
 
   // Adds one observation to the running mean and std that normalise the networks' input.
   void observe(std::span<const float> obs);
@@ -62,16 +68,16 @@ class RndBonus {
   // step (the mean of error() over the rows).
   float train(const float* obs, std::size_t rows);
 
-  std::size_t obs_dim() const { return obs_dim_; }
-  const RndConfig& config() const { return config_; }
+  std::size_t obs_dim() const;
+  const RndConfig& config() const;
   // The running statistics of the observations seen by observe().
-  const RunningMeanStd& obs_stats() const { return obs_stats_; }
+  const RunningMeanStd& obs_stats() const;
   // The fixed random network.
-  const nn::Mlp& target() const { return target_; }
+  const nn::Mlp& target() const;
   // The trained network.
-  const nn::Mlp& predictor() const { return predictor_; }
+  const nn::Mlp& predictor() const;
   // Predictor steps taken so far.
-  std::uint64_t train_steps() const { return optimizer_.steps(); }
+  std::uint64_t train_steps() const;
 
   // Writes both networks, the optimiser moments and the normaliser under the writer's scope.
   void save(ArchiveWriter& out) const;
@@ -82,12 +88,8 @@ class RndBonus {
   // normalises rows into input_ and runs both networks; returns predictor - target in diff_
   void run(const float* obs, std::size_t rows);
 
-  std::size_t obs_dim_;
-  RndConfig config_;
-  nn::Mlp target_, predictor_;
-  nn::Adam optimizer_;
-  RunningMeanStd obs_stats_;
-  std::vector<float> input_, diff_;  // scratch: normalised rows, prediction residuals
+  struct Impl;  // both networks, the optimiser, the normaliser and scratch (src/bonus/rnd.cc)
+  Pimpl<Impl> impl_;
 };
 
 // RND's reward normalisation: a discounted intrinsic return per actor,
@@ -96,7 +98,12 @@ class RndBonus {
 // whatever the size of the raw prediction errors.
 class IntrinsicReturnScale {
  public:
-  IntrinsicReturnScale() = default;
+  IntrinsicReturnScale();
+  IntrinsicReturnScale(const IntrinsicReturnScale& other);
+  IntrinsicReturnScale& operator=(const IntrinsicReturnScale& other);
+  IntrinsicReturnScale(IntrinsicReturnScale&& other) noexcept;
+  IntrinsicReturnScale& operator=(IntrinsicReturnScale&& other) noexcept;
+  ~IntrinsicReturnScale();
   // One accumulator for each of `actors` actors, with discount gamma in [0, 1].
   IntrinsicReturnScale(int actors, double gamma);
 
@@ -106,11 +113,11 @@ class IntrinsicReturnScale {
   // The running std of the returns plus 1e-8; 1 until two returns have been seen.
   double scale() const;
   // The running std of the returns (0 until two have been seen).
-  double stddev() const { return stats_.stddev(0); }
+  double stddev() const;
   // The discounted return actor `actor` has accumulated in its current episode.
-  double current_return(int actor) const { return returns_.at(static_cast<std::size_t>(actor)); }
+  double current_return(int actor) const;
   // Returns folded in so far.
-  double count() const { return stats_.count(); }
+  double count() const;
 
   // Writes the per-actor returns and the statistics under "name/".
   void save(ArchiveWriter& out, std::string_view name) const;
@@ -118,9 +125,8 @@ class IntrinsicReturnScale {
   void load(const ArchiveReader& in, std::string_view name);
 
  private:
-  double gamma_ = 0.99;
-  std::vector<double> returns_;
-  RunningMeanStd stats_{1};
+  struct Impl;  // gamma, the per-actor returns and their statistics (src/bonus/rnd.cc)
+  Pimpl<Impl> impl_;
 };
 
 }  // namespace xplore::bonus

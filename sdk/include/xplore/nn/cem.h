@@ -6,6 +6,7 @@
 #include <span>
 #include <vector>
 
+#include "xplore/pimpl.h"
 #include "xplore/rng.h"
 
 namespace xplore::nn {
@@ -31,8 +32,13 @@ using CemScoreFn = std::function<void(const float* candidates, int rows, float* 
 // count, maximize allocates nothing. A NaN score counts as -infinity.
 class Cem {
  public:
-  Cem() = default;
+  Cem();
   Cem(int action_dim, CemConfig config);
+  Cem(const Cem& other);
+  Cem& operator=(const Cem& other);
+  Cem(Cem&& other) noexcept;
+  Cem& operator=(Cem&& other) noexcept;
+  ~Cem();
 
   // Writes groups x action_dim best actions into `out`.
   void maximize(int groups, Rng& rng, const CemScoreFn& score, float* out);
@@ -42,19 +48,12 @@ class Cem {
   // brings its own threads.
   void set_threads(int threads);
 
-  int action_dim() const { return action_dim_; }
-  const CemConfig& config() const { return config_; }
+  int action_dim() const;
+  const CemConfig& config() const;
 
  private:
-  int action_dim_ = 0;
-  CemConfig config_;
-  std::vector<float> mean_, std_, raw_, cand_, scores_, best_score_;
-  std::vector<std::vector<int>> orders_;  // per thread: a group's samples by score
-  int threads_ = 1;
-
-  // the elites of group g after iteration `it`: the best so far into out, and the
-  // Gaussian refitted unless it is the last iteration
-  void select_elites(std::size_t g, int it, bool last, std::vector<int>& order, float* out);
+  struct Impl;  // the Gaussians and the sampling buffers (src/nn/cem.cc)
+  Pimpl<Impl> impl_;
 };
 
 }  // namespace xplore::nn

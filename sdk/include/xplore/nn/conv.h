@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "xplore/archive.h"
+#include "xplore/pimpl.h"
 #include "xplore/nn/mlp.h"
 #include "xplore/rng.h"
 
@@ -54,7 +55,12 @@ std::string describe(const ConvShape& shape);
 // on where the caller's buffers start.
 class Conv2d {
  public:
-  Conv2d() = default;
+  Conv2d();
+  Conv2d(const Conv2d& other);
+  Conv2d& operator=(const Conv2d& other);
+  Conv2d(Conv2d&& other) noexcept;
+  Conv2d& operator=(Conv2d&& other) noexcept;
+  ~Conv2d();
   // Throws std::invalid_argument unless every size is positive and the kernel fits in
   // the image.
   explicit Conv2d(const ConvShape& shape, Activation activation = Activation::identity);
@@ -68,19 +74,19 @@ class Conv2d {
   // calls it itself for a batch larger than any before.
   void reserve(int rows);
 
-  const ConvShape& shape() const { return shape_; }
-  Activation activation() const { return activation_; }
-  int input_dim() const { return shape_.input_dim(); }
-  int output_dim() const { return shape_.output_dim(); }
-  std::size_t num_params() const { return params_.size(); }
-  std::span<float> params() { return params_; }
-  std::span<const float> params() const { return params_; }
-  std::span<float> grads() { return grads_; }
-  std::span<const float> grads() const { return grads_; }
+  const ConvShape& shape() const;
+  Activation activation() const;
+  int input_dim() const;
+  int output_dim() const;
+  std::size_t num_params() const;
+  std::span<float> params();
+  std::span<const float> params() const;
+  std::span<float> grads();
+  std::span<const float> grads() const;
   // The filters (filters rows of kernel*kernel*channels, row-major) and the biases
   // (filters), as views into params().
-  std::span<float> weight() { return std::span<float>(params_).first(params_.empty() ? 0 : weight_size()); }
-  std::span<float> bias() { return std::span<float>(params_).subspan(params_.empty() ? 0 : weight_size()); }
+  std::span<float> weight();
+  std::span<float> bias();
 
   // Forward for `rows` images (rows x input_dim); returns rows x output_dim, valid until
   // the next forward. Keeps what backward needs (not `x` itself).
@@ -96,7 +102,7 @@ class Conv2d {
   // Threads that share the layer's matrix products (1: the caller alone, the default);
   // results do not depend on it.
   void set_threads(int threads);
-  int threads() const { return threads_; }
+  int threads() const;
 
   // this = src (same shape).
   void copy_from(const Conv2d& src);
@@ -110,20 +116,8 @@ class Conv2d {
   void load(const ArchiveReader& in, std::string_view name);
 
  private:
-  std::size_t weight_size() const { return static_cast<std::size_t>(shape_.filters) * shape_.patch_dim(); }
-
-  ConvShape shape_;
-  Activation activation_ = Activation::identity;
-  std::vector<float> params_, grads_;
-  int rows_ = -1;                // images of the last forward; -1 before any
-  int threads_ = 1;
-  int reserved_rows_ = 0;        // every buffer below holds this many images' worth
-  std::vector<float> patches_;   // (rows * out pixels) x patch_dim, the im2col of the input
-  std::vector<float> out_;       // (rows * out pixels) x filters, the layer output
-  std::vector<float> delta_;     // backward: dL/d(pre-activation), like out_
-  std::vector<float> dpatches_;  // backward: dL/dpatches, like patches_
-  std::vector<float> dweight_t_; // backward: dL/dW transposed (patch_dim x filters)
-  std::vector<float> gemm_ws_;   // packing blocks for the matrix products
+  struct Impl;  // parameters, the last forward's buffers and the products' workspace (src/nn/conv.cc)
+  Pimpl<Impl> impl_;
 };
 
 }  // namespace xplore::nn

@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "xplore/pimpl.h"
 #include "xplore/archive.h"
 #include "xplore/rng.h"
 
@@ -102,7 +103,7 @@ class Mlp {
   void forward_chunk(ChunkScratch& s, bool packed, const float* group_x, int group_dim, const float* row_x,
                      int rows_per_group, std::ptrdiff_t first, std::ptrdiff_t n, int gemm_threads);
 
-  std::unique_ptr<Impl> impl_;
+  Pimpl<Impl> impl_;
 };
 
 // Applies an activation in place.

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "xplore/archive.h"
+#include "xplore/pimpl.h"
 
 namespace xplore::nn {
 
@@ -20,24 +21,27 @@ struct AdamConfig {
 
 class Adam {
  public:
-  Adam() = default;
+  Adam();
+  Adam(const Adam& other);
+  Adam& operator=(const Adam& other);
+  Adam(Adam&& other) noexcept;
+  Adam& operator=(Adam&& other) noexcept;
+  ~Adam();
   Adam(std::size_t num_params, AdamConfig config);
   // One step: params -= lr * mhat / (sqrt(vhat) + eps), PyTorch's formulation.
   void step(std::span<float> params, std::span<const float> grads);
-  const AdamConfig& config() const { return config_; }
+  const AdamConfig& config() const;
   // Threads that share a step (1, the default: the caller alone); every parameter's update
   // is the same whichever thread makes it.
-  void set_threads(int threads) { threads_ = threads < 1 ? 1 : threads; }
+  void set_threads(int threads);
   // Steps taken so far (the t of the bias corrections).
-  std::uint64_t steps() const { return t_; }
+  std::uint64_t steps() const;
   void save(ArchiveWriter& out, std::string_view name) const;
   void load(const ArchiveReader& in, std::string_view name);
 
  private:
-  AdamConfig config_;
-  std::vector<float> m_, v_;
-  std::uint64_t t_ = 0;
-  int threads_ = 1;
+  struct Impl;  // the moments, the step count and the thread budget (src/nn/optim.cc)
+  Pimpl<Impl> impl_;
 };
 
 struct RmsPropConfig {
@@ -50,18 +54,23 @@ struct RmsPropConfig {
 
 class RmsProp {
  public:
-  RmsProp() = default;
+  RmsProp();
+  RmsProp(const RmsProp& other);
+  RmsProp& operator=(const RmsProp& other);
+  RmsProp(RmsProp&& other) noexcept;
+  RmsProp& operator=(RmsProp&& other) noexcept;
+  ~RmsProp();
   RmsProp(std::size_t num_params, RmsPropConfig config);
   // One step, PyTorch's RMSprop with alpha = decay: sq = decay sq + (1 - decay) g^2;
   // params -= lr g / (sqrt(sq [- mean^2 if centred]) + eps), through momentum if set.
   void step(std::span<float> params, std::span<const float> grads);
-  const RmsPropConfig& config() const { return config_; }
+  const RmsPropConfig& config() const;
   void save(ArchiveWriter& out, std::string_view name) const;
   void load(const ArchiveReader& in, std::string_view name);
 
  private:
-  RmsPropConfig config_;
-  std::vector<float> sq_, mean_, mom_;
+  struct Impl;  // the averages and the momentum (src/nn/optim.cc)
+  Pimpl<Impl> impl_;
 };
 
 }  // namespace xplore::nn
