@@ -52,11 +52,7 @@ struct ActionNoise::Impl {
 };
 
 ActionNoise::ActionNoise() = default;
-ActionNoise::ActionNoise(const ActionNoise&) = default;
-ActionNoise& ActionNoise::operator=(const ActionNoise&) = default;
-ActionNoise::ActionNoise(ActionNoise&&) noexcept = default;
-ActionNoise& ActionNoise::operator=(ActionNoise&&) noexcept = default;
-ActionNoise::~ActionNoise() = default;
+XPLORE_PIMPL_MEMBERS_DEFAULT(ActionNoise);
 
 ActionNoise::ActionNoise(NoiseConfig config, const Space& action_space, Learner* learner, Rng rng)
     : impl_(std::in_place, Impl{config, action_space, action_space.is_discrete(), learner, rng}) {

@@ -16,11 +16,7 @@ struct ReplayBuffer::Impl {
   std::vector<float> obs_, action_, reward_, next_obs_, terminated_;
 };
 
-ReplayBuffer::ReplayBuffer(const ReplayBuffer&) = default;
-ReplayBuffer& ReplayBuffer::operator=(const ReplayBuffer&) = default;
-ReplayBuffer::ReplayBuffer(ReplayBuffer&&) noexcept = default;
-ReplayBuffer& ReplayBuffer::operator=(ReplayBuffer&&) noexcept = default;
-ReplayBuffer::~ReplayBuffer() = default;
+XPLORE_PIMPL_MEMBERS_DEFAULT(ReplayBuffer);
 
 ReplayBuffer::ReplayBuffer(std::size_t capacity, std::size_t obs_dim, std::size_t act_dim) {
   if (capacity == 0) throw std::invalid_argument("ReplayBuffer: capacity must be positive");

@@ -16,11 +16,7 @@ struct RunningMeanStd::Impl {
 };
 
 RunningMeanStd::RunningMeanStd() = default;
-RunningMeanStd::RunningMeanStd(const RunningMeanStd&) = default;
-RunningMeanStd& RunningMeanStd::operator=(const RunningMeanStd&) = default;
-RunningMeanStd::RunningMeanStd(RunningMeanStd&&) noexcept = default;
-RunningMeanStd& RunningMeanStd::operator=(RunningMeanStd&&) noexcept = default;
-RunningMeanStd::~RunningMeanStd() = default;
+XPLORE_PIMPL_MEMBERS_DEFAULT(RunningMeanStd);
 
 RunningMeanStd::RunningMeanStd(std::size_t dim)
     : impl_(std::in_place, Impl{std::vector<double>(dim, 0.0), std::vector<double>(dim, 0.0), 0.0,

@@ -43,14 +43,7 @@ const ConfigSchema<Config>& config_schema() {
         .range(0.0, 1.0);
 
     // the RND ablation's networks (RND's own sizes by default)
-    s.add("rnd_hidden", [](Config& c) -> int& { return c.rnd.hidden; },
-          "units per hidden layer of RND's target and predictor (reward = \"rnd\")")
-        .range(1, 8192);
-    s.add("rnd_layers", [](Config& c) -> int& { return c.rnd.layers; }, "hidden layers of RND's target and predictor")
-        .range(1, 16);
-    s.add("rnd_output", [](Config& c) -> int& { return c.rnd.output; }, "width of RND's embedding").range(1, 8192);
-    s.add("rnd_lr", [](Config& c) -> float& { return c.rnd.lr; }, "Adam learning rate of RND's predictor")
-        .range(1e-9, 1.0);
+    s.include(bonus::rnd_config_schema("rnd_"), [](Config& c) -> bonus::RndConfig& { return c.rnd; });
 
     s.add("qx", &Config::qx, "learner settings of Qx that differ from [learner] (e.g. [explorer.qx] lr = 1e-4)");
 

@@ -18,18 +18,7 @@ const ConfigSchema<RndExplorer::Config>& RndExplorer::config_schema() {
     s.add("gamma_intrinsic", &Config::gamma_intrinsic,
           "discount of the per-episode intrinsic return whose running std divides the bonus")
         .range(0.0, 1.0);
-    s.add("hidden", [](Config& c) -> int& { return c.rnd.hidden; },
-          "units per hidden layer of the target and predictor networks")
-        .range(1, 4096);
-    s.add("layers", [](Config& c) -> int& { return c.rnd.layers; }, "hidden layers of the target and predictor networks")
-        .range(1, 8);
-    s.add("output", [](Config& c) -> int& { return c.rnd.output; },
-          "width of the embedding the target and predictor output")
-        .range(1, 4096);
-    s.add("lr", [](Config& c) -> float& { return c.rnd.lr; }, "Adam learning rate of the predictor").range(1e-8, 1.0);
-    s.add("obs_clip", [](Config& c) -> float& { return c.rnd.obs_clip; },
-          "normalised observations are clipped to [-obs_clip, obs_clip]")
-        .range(1e-3, 1e6);
+    s.include(bonus::rnd_config_schema(""), [](Config& c) -> bonus::RndConfig& { return c.rnd; });
     s.add("batch_size", &Config::batch_size,
           "rows of each predictor step, drawn from the actor's stream; 0 uses the learner's batch size")
         .at_least(0);

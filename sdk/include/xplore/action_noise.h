@@ -45,11 +45,7 @@ class ActionNoise {
   static const ConfigSchema<NoiseConfig>& config_schema();
 
   ActionNoise();
-  ActionNoise(const ActionNoise& other);
-  ActionNoise& operator=(const ActionNoise& other);
-  ActionNoise(ActionNoise&& other) noexcept;
-  ActionNoise& operator=(ActionNoise&& other) noexcept;
-  ~ActionNoise();
+  XPLORE_PIMPL_MEMBERS(ActionNoise);
   // Noise over `learner`'s greedy actions in `action_space`, drawing from `rng`.
   ActionNoise(NoiseConfig config, const Space& action_space, Learner* learner, Rng rng);
 

@@ -3,16 +3,16 @@
 // copies them), so a plugin that holds the class by value compiles in only a pointer and
 // a change inside the SDK needs no ABI bump (sdk/README.md, "The ABI rule").
 //
-//   class Cem {                       // the header: Impl is only declared
+//   class Cem {                        // the header: Impl is only declared
 //    public:
-//     Cem(); Cem(const Cem&); Cem& operator=(const Cem&); Cem(Cem&&) noexcept;
-//     Cem& operator=(Cem&&) noexcept; ~Cem();
+//     Cem();
+//     XPLORE_PIMPL_MEMBERS(Cem);        // copy, move and destructor, declared
 //    private:
 //     struct Impl;
 //     Pimpl<Impl> impl_;
 //   };
-//   // the source, where Impl is complete: the special members are defaulted there
-//   Cem::Cem(const Cem&) = default;  ...
+//   struct Cem::Impl { ... };           // the source, where Impl is complete
+//   XPLORE_PIMPL_MEMBERS_DEFAULT(Cem);  // ... defined there
 //
 // A moved-from object holds no internals: it may be assigned to or destroyed, nothing else.
 #pragma once
@@ -48,3 +48,20 @@ class Pimpl {
 };
 
 }  // namespace xplore
+
+// In a class's header: its copy and move members and destructor, declared (they cannot be
+// defined where Impl is incomplete).
+#define XPLORE_PIMPL_MEMBERS(Class)            \
+  Class(const Class& other);                   \
+  Class& operator=(const Class& other);        \
+  Class(Class&& other) noexcept;               \
+  Class& operator=(Class&& other) noexcept;    \
+  ~Class()
+
+// In its source, after Impl's definition: the same members, defaulted (a copy copies Impl).
+#define XPLORE_PIMPL_MEMBERS_DEFAULT(Class)                 \
+  Class::Class(const Class&) = default;                     \
+  Class& Class::operator=(const Class&) = default;          \
+  Class::Class(Class&&) noexcept = default;                 \
+  Class& Class::operator=(Class&&) noexcept = default;      \
+  Class::~Class() = default

@@ -17,11 +17,7 @@ namespace xplore {
 class ReplayBuffer {
  public:
   ReplayBuffer(std::size_t capacity, std::size_t obs_dim, std::size_t act_dim);
-  ReplayBuffer(const ReplayBuffer& other);
-  ReplayBuffer& operator=(const ReplayBuffer& other);
-  ReplayBuffer(ReplayBuffer&& other) noexcept;
-  ReplayBuffer& operator=(ReplayBuffer&& other) noexcept;
-  ~ReplayBuffer();
+  XPLORE_PIMPL_MEMBERS(ReplayBuffer);
 
   // Bytes the buffer holds at full capacity (allocated up front by the constructor).
   static std::size_t bytes_for(std::size_t capacity, std::size_t obs_dim, std::size_t act_dim);

@@ -14,11 +14,7 @@ namespace xplore {
 class RunningMeanStd {
  public:
   RunningMeanStd();
-  RunningMeanStd(const RunningMeanStd& other);
-  RunningMeanStd& operator=(const RunningMeanStd& other);
-  RunningMeanStd(RunningMeanStd&& other) noexcept;
-  RunningMeanStd& operator=(RunningMeanStd&& other) noexcept;
-  ~RunningMeanStd();
+  XPLORE_PIMPL_MEMBERS(RunningMeanStd);
   explicit RunningMeanStd(std::size_t dim);
 
   // Adds `rows` samples of dim() values each (row-major): the batch's own mean and

@@ -46,6 +46,19 @@ void check_config(std::size_t obs_dim, const RndConfig& c) {
 
 }  // namespace
 
+ConfigSchema<RndConfig> rnd_config_schema(const std::string& prefix) {
+  ConfigSchema<RndConfig> s;
+  s.add(prefix + "hidden", &RndConfig::hidden, "units per hidden layer of RND's target and predictor networks")
+      .range(1, 8192);
+  s.add(prefix + "layers", &RndConfig::layers, "hidden layers of RND's target and predictor networks").range(1, 16);
+  s.add(prefix + "output", &RndConfig::output, "width of the embedding RND's target and predictor output")
+      .range(1, 8192);
+  s.add(prefix + "lr", &RndConfig::lr, "Adam learning rate of RND's predictor").range(1e-9, 1.0);
+  s.add(prefix + "obs_clip", &RndConfig::obs_clip, "RND's normalised observations are clipped to [-obs_clip, obs_clip]")
+      .range(1e-3, 1e6);
+  return s;
+}
+
 struct RndBonus::Impl {
   std::size_t obs_dim_ = 0;
   RndConfig config_;
@@ -55,11 +68,7 @@ struct RndBonus::Impl {
   std::vector<float> input_, diff_;  // scratch: normalised rows, prediction residuals
 };
 
-RndBonus::RndBonus(const RndBonus&) = default;
-RndBonus& RndBonus::operator=(const RndBonus&) = default;
-RndBonus::RndBonus(RndBonus&&) noexcept = default;
-RndBonus& RndBonus::operator=(RndBonus&&) noexcept = default;
-RndBonus::~RndBonus() = default;
+XPLORE_PIMPL_MEMBERS_DEFAULT(RndBonus);
 
 RndBonus::RndBonus(std::size_t obs_dim, const RndConfig& config, Rng rng) {
   check_config(obs_dim, config);
@@ -172,11 +181,7 @@ struct IntrinsicReturnScale::Impl {
 };
 
 IntrinsicReturnScale::IntrinsicReturnScale() = default;
-IntrinsicReturnScale::IntrinsicReturnScale(const IntrinsicReturnScale&) = default;
-IntrinsicReturnScale& IntrinsicReturnScale::operator=(const IntrinsicReturnScale&) = default;
-IntrinsicReturnScale::IntrinsicReturnScale(IntrinsicReturnScale&&) noexcept = default;
-IntrinsicReturnScale& IntrinsicReturnScale::operator=(IntrinsicReturnScale&&) noexcept = default;
-IntrinsicReturnScale::~IntrinsicReturnScale() = default;
+XPLORE_PIMPL_MEMBERS_DEFAULT(IntrinsicReturnScale);
 
 IntrinsicReturnScale::IntrinsicReturnScale(int actors, double gamma) {
   if (actors <= 0) throw std::invalid_argument("IntrinsicReturnScale: expected at least one actor");

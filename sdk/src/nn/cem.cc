@@ -87,11 +87,7 @@ struct Cem::Impl {
 };
 
 Cem::Cem() = default;
-Cem::Cem(const Cem&) = default;
-Cem& Cem::operator=(const Cem&) = default;
-Cem::Cem(Cem&&) noexcept = default;
-Cem& Cem::operator=(Cem&&) noexcept = default;
-Cem::~Cem() = default;
+XPLORE_PIMPL_MEMBERS_DEFAULT(Cem);
 
 int Cem::action_dim() const { return impl_->action_dim_; }
 const CemConfig& Cem::config() const { return impl_->config_; }

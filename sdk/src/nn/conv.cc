@@ -230,11 +230,7 @@ struct Conv2d::Impl {
 };
 
 Conv2d::Conv2d() = default;
-Conv2d::Conv2d(const Conv2d&) = default;
-Conv2d& Conv2d::operator=(const Conv2d&) = default;
-Conv2d::Conv2d(Conv2d&&) noexcept = default;
-Conv2d& Conv2d::operator=(Conv2d&&) noexcept = default;
-Conv2d::~Conv2d() = default;
+XPLORE_PIMPL_MEMBERS_DEFAULT(Conv2d);
 
 Conv2d::Conv2d(const ConvShape& shape, Activation activation) {
   const ConvShape& s = shape;

@@ -165,11 +165,7 @@ struct Mlp::Impl {
 };
 
 Mlp::Mlp() = default;
-Mlp::Mlp(const Mlp& other) = default;
-Mlp& Mlp::operator=(const Mlp& other) = default;
-Mlp::Mlp(Mlp&& other) noexcept = default;
-Mlp& Mlp::operator=(Mlp&& other) noexcept = default;
-Mlp::~Mlp() = default;
+XPLORE_PIMPL_MEMBERS_DEFAULT(Mlp);
 
 int Mlp::input_dim() const { return impl_->sizes_.front(); }
 int Mlp::output_dim() const { return impl_->sizes_.back(); }

@@ -130,11 +130,7 @@ struct Adam::Impl {
 };
 
 Adam::Adam() = default;
-Adam::Adam(const Adam&) = default;
-Adam& Adam::operator=(const Adam&) = default;
-Adam::Adam(Adam&&) noexcept = default;
-Adam& Adam::operator=(Adam&&) noexcept = default;
-Adam::~Adam() = default;
+XPLORE_PIMPL_MEMBERS_DEFAULT(Adam);
 
 Adam::Adam(std::size_t num_params, AdamConfig config)
     : impl_(std::in_place, Impl{config, std::vector<float>(num_params, 0.0f), std::vector<float>(num_params, 0.0f)}) {}
@@ -211,11 +207,7 @@ struct RmsProp::Impl {
 };
 
 RmsProp::RmsProp() = default;
-RmsProp::RmsProp(const RmsProp&) = default;
-RmsProp& RmsProp::operator=(const RmsProp&) = default;
-RmsProp::RmsProp(RmsProp&&) noexcept = default;
-RmsProp& RmsProp::operator=(RmsProp&&) noexcept = default;
-RmsProp::~RmsProp() = default;
+XPLORE_PIMPL_MEMBERS_DEFAULT(RmsProp);
 
 RmsProp::RmsProp(std::size_t num_params, RmsPropConfig config)
     : impl_(std::in_place, Impl{config, std::vector<float>(num_params, 0.0f), std::vector<float>(num_params, 0.0f),

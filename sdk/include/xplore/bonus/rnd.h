@@ -13,10 +13,12 @@
 
 #include <cstddef>
 #include <span>
+#include <string>
 #include <string_view>
 #include <vector>
 
 #include "xplore/archive.h"
+#include "xplore/config_schema.h"
 #include "xplore/nn/mlp.h"
 #include "xplore/nn/optim.h"
 #include "xplore/pimpl.h"
@@ -36,6 +38,11 @@ struct RndConfig {
   int threads = 1;         // threads for both networks' matrix products (the run's budget)
 };
 
+// RND's settings as manifest parameters bound to RndConfig's fields, each named `prefix`
+// and the field (prefix "rnd_": rnd_hidden, rnd_layers, rnd_output, rnd_lr, rnd_obs_clip);
+// threads is the run's budget, not a parameter. An explorer includes them in its own.
+ConfigSchema<RndConfig> rnd_config_schema(const std::string& prefix);
+
 // A fixed random target network, a trained predictor, and the running mean and std that
 // normalise their input. Both networks start with He-uniform weights (the role of RND's
 // orthogonal sqrt(2) initialisation: the target's output keeps an O(1) scale) and small
@@ -46,11 +53,7 @@ class RndBonus {
   // Builds both networks for observations of obs_dim floats; throws std::invalid_argument
   // for a config with non-positive sizes, rate or clip.
   RndBonus(std::size_t obs_dim, const RndConfig& config, Rng rng);
-  RndBonus(const RndBonus& other);
-  RndBonus& operator=(const RndBonus& other);
-  RndBonus(RndBonus&& other) noexcept;
-  RndBonus& operator=(RndBonus&& other) noexcept;
-  ~RndBonus();
+  XPLORE_PIMPL_MEMBERS(RndBonus);
 
   // Adds one observation to the running mean and std that normalise the networks' input.
   void observe(std::span<const float> obs);
@@ -99,11 +102,7 @@ class RndBonus {
 class IntrinsicReturnScale {
  public:
   IntrinsicReturnScale();
-  IntrinsicReturnScale(const IntrinsicReturnScale& other);
-  IntrinsicReturnScale& operator=(const IntrinsicReturnScale& other);
-  IntrinsicReturnScale(IntrinsicReturnScale&& other) noexcept;
-  IntrinsicReturnScale& operator=(IntrinsicReturnScale&& other) noexcept;
-  ~IntrinsicReturnScale();
+  XPLORE_PIMPL_MEMBERS(IntrinsicReturnScale);
   // One accumulator for each of `actors` actors, with discount gamma in [0, 1].
   IntrinsicReturnScale(int actors, double gamma);
 

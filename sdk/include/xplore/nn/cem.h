@@ -34,11 +34,7 @@ class Cem {
  public:
   Cem();
   Cem(int action_dim, CemConfig config);
-  Cem(const Cem& other);
-  Cem& operator=(const Cem& other);
-  Cem(Cem&& other) noexcept;
-  Cem& operator=(Cem&& other) noexcept;
-  ~Cem();
+  XPLORE_PIMPL_MEMBERS(Cem);
 
   // Writes groups x action_dim best actions into `out`.
   void maximize(int groups, Rng& rng, const CemScoreFn& score, float* out);

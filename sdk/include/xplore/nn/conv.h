@@ -56,11 +56,7 @@ std::string describe(const ConvShape& shape);
 class Conv2d {
  public:
   Conv2d();
-  Conv2d(const Conv2d& other);
-  Conv2d& operator=(const Conv2d& other);
-  Conv2d(Conv2d&& other) noexcept;
-  Conv2d& operator=(Conv2d&& other) noexcept;
-  ~Conv2d();
+  XPLORE_PIMPL_MEMBERS(Conv2d);
   // Throws std::invalid_argument unless every size is positive and the kernel fits in
   // the image.
   explicit Conv2d(const ConvShape& shape, Activation activation = Activation::identity);

@@ -29,11 +29,7 @@ class Mlp {
   Mlp(std::vector<int> sizes, Activation hidden, Activation output = Activation::identity);
   // Copies are deep (parameters, gradients and scratch); a moved-from network may only be
   // assigned to or destroyed.
-  Mlp(const Mlp& other);
-  Mlp& operator=(const Mlp& other);
-  Mlp(Mlp&& other) noexcept;
-  Mlp& operator=(Mlp&& other) noexcept;
-  ~Mlp();
+  XPLORE_PIMPL_MEMBERS(Mlp);
 
   // Weights uniform in +-1/sqrt(fan_in) and biases likewise (PyTorch's Linear default).
   void init(Rng& rng);

@@ -22,11 +22,7 @@ struct AdamConfig {
 class Adam {
  public:
   Adam();
-  Adam(const Adam& other);
-  Adam& operator=(const Adam& other);
-  Adam(Adam&& other) noexcept;
-  Adam& operator=(Adam&& other) noexcept;
-  ~Adam();
+  XPLORE_PIMPL_MEMBERS(Adam);
   Adam(std::size_t num_params, AdamConfig config);
   // One step: params -= lr * mhat / (sqrt(vhat) + eps), PyTorch's formulation.
   void step(std::span<float> params, std::span<const float> grads);
@@ -55,11 +51,7 @@ struct RmsPropConfig {
 class RmsProp {
  public:
   RmsProp();
-  RmsProp(const RmsProp& other);
-  RmsProp& operator=(const RmsProp& other);
-  RmsProp(RmsProp&& other) noexcept;
-  RmsProp& operator=(RmsProp&& other) noexcept;
-  ~RmsProp();
+  XPLORE_PIMPL_MEMBERS(RmsProp);
   RmsProp(std::size_t num_params, RmsPropConfig config);
   // One step, PyTorch's RMSprop with alpha = decay: sq = decay sq + (1 - decay) g^2;
   // params -= lr g / (sqrt(sq [- mean^2 if centred]) + eps), through momentum if set.
