@@ -20,21 +20,20 @@ if [[ $sanitize != 1 ]]; then
 fi
 
 # The sanitizer build: -O1 keeps Eigen fast enough to test and the build short, and so
-# does the unity build every build of the project is (CMakeLists.txt). Built:
-# every unit test (the MuJoCo ones included: they add about 2 CPU-minutes to the build,
-# 125 s, as the plugin's sources compile into each of their three programs and into
-# bullet_cheetah_test's cross-engine checks, and about 20 s to the run), kernel_test
-# (tensorboard, image files), loader_test (the plugin loader over broken fixtures) and
-# what they need, which includes xplore and three plugins, so the bad-manifest corpus and
-# the damaged-checkpoint test run under the sanitizers too. Configured on every run (under
-# a second once configured), so a build-asan/ made with other options, such as the MuJoCo
-# plugin left out, takes these.
+# does the unity build every build of the project is (CMakeLists.txt). Built: every unit
+# test but the physics engines' (MuJoCo's three and Bullet's: their plugins wrap libraries
+# the sanitizers do not instrument, and MuJoCo's alone cost about 2 CPU-minutes to build
+# here and 20 s to run; the Release build runs them), kernel_test (tensorboard, image
+# files), loader_test (the plugin loader over broken fixtures) and what they need, which
+# includes xplore and three plugins, so the bad-manifest corpus and the damaged-checkpoint
+# test run under the sanitizers too. Configured on every run (under a second once
+# configured), so a build-asan/ made with other options takes these.
 start=$SECONDS
 asan=${XPLORE_ASAN_BUILD_DIR:-$root/build-asan}
 flags="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
 cmake -S "$root" -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" -DCMAKE_SHARED_LINKER_FLAGS="$flags" \
-  -DCMAKE_MODULE_LINKER_FLAGS="$flags" -DXPLORE_EXCLUDE_PLUGINS= -DXPLORE_PYTHON=OFF \
+  -DCMAKE_MODULE_LINKER_FLAGS="$flags" -DXPLORE_EXCLUDE_PLUGINS="mujoco;bullet" -DXPLORE_PYTHON=OFF \
   -DXPLORE_COMPARE_WITH="${XPLORE_BUILD_DIR:-$root/build}/bin/xplore" >/dev/null
 targets=()
 for source in "$root"/tests/unit/*_test.cc; do
