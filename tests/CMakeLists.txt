@@ -2,6 +2,15 @@
 # The test suite: unit tests, loader fixtures, conformance, CLI and learning checks.
 include(GoogleTest)
 
+# A test program's own code is compiled at -O1 in the optimised builds: the code it tests
+# comes from the SDK's and the plugins' own targets at the build's level, the results are
+# the same at any level (no -ffast-math, no contraction: CMakeLists.txt), and -O1 compiles
+# a test program in 40% less time (minatar_test's unit: 16.5 s at -O3, 9.9 s at -O1).
+# Not for the benchmarks (tests/bench) or the machine-code check's fixture (tests/isa).
+function(xplore_test_program target)
+  target_compile_options(${target} PRIVATE $<$<CONFIG:Release,RelWithDebInfo>:-O1>)
+endfunction()
+
 # unit tests of the SDK and of first-party components, linked directly against sources
 file(GLOB unit_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cc)
 foreach(src ${unit_sources})
@@ -17,6 +26,7 @@ foreach(src ${unit_sources})
     continue()
   endif()
   add_executable(${name} ${src})
+  xplore_test_program(${name})
   target_link_libraries(${name} PRIVATE xplore_sdk GTest::gtest GTest::gtest_main Eigen3::Eigen)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/plugins ${PROJECT_SOURCE_DIR}/tests)
   # a test of a first-party plugin links that plugin's components (the objects its .so is

@@ -3,10 +3,13 @@
 # Runs every nn_bench workload once or twice (a minimal time) at 1, 2 and 3 threads under
 # every instruction set this CPU supports, so a sanitizer build sees every kernel, every
 # thread count and every path through the pool. Fails if any run fails or a workload is
-# missing from its output.
+# missing from its output. A command after NN_BENCH runs it (Valgrind: issue 17, item 1):
 #   every_workload.sh NN_BENCH
+#   every_workload.sh NN_BENCH valgrind --error-exitcode=99 --track-origins=yes
 set -euo pipefail
 bench=$1
+shift
+runner=("$@")
 flags=$(grep -m1 '^flags' /proc/cpuinfo)
 isas=(baseline)
 [[ $flags == *" avx2 "* && $flags == *" fma "* ]] && isas+=(avx2)
@@ -14,7 +17,7 @@ isas=(baseline)
 workloads=(BM_Gemm BM_MlpTrainStep BM_CemAct BM_CemTargets BM_Td3CemCriticUpdate BM_QXploreIteration BM_EnvStep)
 for isa in "${isas[@]}"; do
   status=0
-  out=$(XPLORE_ISA=$isa XPLORE_BENCH_THREADS=1,2,3 "$bench" --benchmark_min_time=0.001 2>&1) || status=$?
+  out=$(XPLORE_ISA=$isa XPLORE_BENCH_THREADS=1,2,3 "${runner[@]}" "$bench" --benchmark_min_time=0.001 2>&1) || status=$?
   ((status == 0)) || { echo "$out"; echo "FAIL: nn_bench under XPLORE_ISA=$isa exited $status"; exit 1; }
   for w in "${workloads[@]}"; do
     grep -q "^$w" <<<"$out" || { echo "$out"; echo "FAIL: $w missing under XPLORE_ISA=$isa"; exit 1; }

@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: MIT
 # End-to-end tests of the `xplore` command: manifests, errors, runs, listings, checks.
 add_executable(cli_test cli_test.cc command_line_test.cc report_test.cc)
+xplore_test_program(cli_test)
 target_link_libraries(cli_test PRIVATE GTest::gtest GTest::gtest_main)
 target_compile_definitions(cli_test PRIVATE
   XPLORE_BIN="$<TARGET_FILE:xplore>"

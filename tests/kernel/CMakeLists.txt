@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: MIT
 # Tests of kernel internals, linked against the kernel library.
 add_executable(kernel_test tensorboard_test.cc image_files_test.cc)
+xplore_test_program(kernel_test)
 target_link_libraries(kernel_test PRIVATE xplore_kernel GTest::gtest GTest::gtest_main)
 target_compile_definitions(kernel_test PRIVATE XPLORE_BIN="$<TARGET_FILE:xplore>"
   XPLORE_CLI_DATA="${PROJECT_SOURCE_DIR}/tests/cli/data")
@@ -11,6 +12,7 @@ gtest_discover_tests(kernel_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS kernel)
 # (its own program: it interposes malloc)
 if(TARGET mujoco)
   add_executable(training_loop_test training_loop_test.cc)
+  xplore_test_program(training_loop_test)
   target_link_libraries(training_loop_test PRIVATE xplore_kernel GTest::gtest GTest::gtest_main)
   target_include_directories(training_loop_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(training_loop_test PRIVATE XPLORE_PLUGIN_DIR="${XPLORE_PLUGIN_OUTPUT_DIR}"

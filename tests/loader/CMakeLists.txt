@@ -29,6 +29,7 @@ add_custom_command(OUTPUT ${fixture_dir}/fixture_not_a_library.so
 add_custom_target(fixture_not_a_library ALL DEPENDS ${fixture_dir}/fixture_not_a_library.so)
 
 add_executable(loader_test loader_test.cc)
+xplore_test_program(loader_test)
 target_link_libraries(loader_test PRIVATE xplore_kernel GTest::gtest GTest::gtest_main)
 target_compile_definitions(loader_test PRIVATE XPLORE_FIXTURE_DIR="${fixture_dir}")
 add_dependencies(loader_test ${fixture_targets} fixture_not_a_library)
