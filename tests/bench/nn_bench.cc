@@ -59,12 +59,21 @@ double critic_train_flops(double rows) {
   return 2 * critic_forward_flops(rows) + layer_flops(rows, kHidden, kHidden) + layer_flops(rows, kHidden, 1);
 }
 
+// The critic and CEM sizes of a CEM workload: the paper's (a 23-256-256-1 critic, CEM
+// 64/6/2), or the quickstart's and the reference studies' small one (MountainCar's 2 + 1
+// inputs, 32-unit layers, CEM 32/4/2: most of this machine's learning runs are this size)
+struct CemShape {
+  int obs, act, hidden, samples, elites, iterations;
+};
+constexpr CemShape kPaperCem{kObs, kAct, kHidden, kSamples, kElites, kIterations};
+constexpr CemShape kSmallCem{2, 1, 32, 32, 4, 2};
+
 // CEM for `groups` states: the state part of the first layer once per state and
 // iteration, the action part and the rest once per candidate
-double cem_flops(double groups) {
-  const double rows = groups * kSamples;
-  return kIterations * (layer_flops(groups, kObs, kHidden) + layer_flops(rows, kAct, kHidden) +
-                        layer_flops(rows, kHidden, kHidden) + layer_flops(rows, kHidden, 1));
+double cem_flops(double groups, const CemShape& c = kPaperCem) {
+  const double rows = groups * c.samples;
+  return c.iterations * (layer_flops(groups, c.obs, c.hidden) + layer_flops(rows, c.act, c.hidden) +
+                         layer_flops(rows, c.hidden, c.hidden) + layer_flops(rows, c.hidden, 1));
 }
 
 // a TD3-CEM critic update: CEM next actions on the target Q1, both target critics at the
@@ -140,27 +149,32 @@ void BM_MlpTrainStep(benchmark::State& state) {
 }
 
 // CEM over Q for `groups` states at once (one state: acting; 128: the TD target)
-void run_cem(benchmark::State& state, int groups) {
-  Mlp net = make_critic(1, threads_of(state));
-  const auto obs = random_values(static_cast<std::size_t>(groups) * kObs, 2);
-  xplore::nn::Cem cem(kAct, {.samples = kSamples, .elites = kElites, .iterations = kIterations});
+void run_cem(benchmark::State& state, int groups, const CemShape& c = kPaperCem) {
+  Mlp net({c.obs + c.act, c.hidden, c.hidden, 1}, Activation::relu);
+  Rng init(1);
+  net.init(init);
+  net.set_threads(threads_of(state));
+  const auto obs = random_values(static_cast<std::size_t>(groups) * c.obs, 2);
+  xplore::nn::Cem cem(c.act, {.samples = c.samples, .elites = c.elites, .iterations = c.iterations});
   cem.set_threads(threads_of(state));
   const xplore::nn::CemScoreFn score = [&](const float* candidates, int rows, float* scores) {
-    const auto q = net.forward_grouped(obs.data(), rows / kSamples, kObs, candidates, kSamples);
+    const auto q = net.forward_grouped(obs.data(), rows / c.samples, c.obs, candidates, c.samples);
     std::copy(q.begin(), q.begin() + rows, scores);
   };
-  std::vector<float> best(static_cast<std::size_t>(groups) * kAct);
+  std::vector<float> best(static_cast<std::size_t>(groups) * c.act);
   Rng rng(4);
   const CpuTimer loop = process_timer();
   for (auto _ : state) {
     cem.maximize(groups, rng, score, best.data());
     benchmark::DoNotOptimize(best.data());
   }
-  report(state, cem_flops(groups), loop);
+  report(state, cem_flops(groups, c), loop);
 }
 
 void BM_CemAct(benchmark::State& state) { run_cem(state, 1); }
 void BM_CemTargets(benchmark::State& state) { run_cem(state, kTargetBatch); }
+// the quickstart's TD target: 128 states of MountainCar through a 3-32-32-1 critic
+void BM_CemTargetsSmall(benchmark::State& state) { run_cem(state, kTargetBatch, kSmallCem); }
 
 // ---- through the kernel and the plugins -------------------------------------------------
 
@@ -266,6 +280,7 @@ BENCHMARK(BM_Gemm)->ArgNames({"threads", "m"})->ArgsProduct({bench_threads(), {2
 BENCHMARK(BM_MlpTrainStep)->Apply(thread_args);
 BENCHMARK(BM_CemAct)->Apply(thread_args)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CemTargets)->Apply(thread_args);
+BENCHMARK(BM_CemTargetsSmall)->Apply(thread_args);
 BENCHMARK(BM_Td3CemCriticUpdate)->Apply(thread_args);
 BENCHMARK(BM_QXploreIteration)->Apply(thread_args);
 BENCHMARK(BM_EnvStep)->Unit(benchmark::kMicrosecond);
