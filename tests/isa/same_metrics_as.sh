@@ -12,6 +12,7 @@ src=$here/../../experiments
 old=${1:?usage: $0 OLD_XPLORE [NEW_XPLORE] [WORK_DIR]}
 new=${2:-$here/../../build/bin/xplore}
 work=${3:-$(mktemp -d)}
+rm -rf "$work" && mkdir -p "$work"
 status=0
 cmp_run() {
   local name=$1 manifest=$2
