@@ -5,7 +5,8 @@
 # thread count and every path through the pool. Fails if any run fails or a workload is
 # missing from its output. A command after NN_BENCH runs it (Valgrind: issue 17, item 1):
 #   every_workload.sh NN_BENCH
-#   every_workload.sh NN_BENCH valgrind --error-exitcode=99 --track-origins=yes
+#   every_workload.sh NN_BENCH valgrind --error-exitcode=99 --track-origins=yes \
+#     --suppressions=tests/bench/valgrind.supp     (glibc's loader, not ours: see there)
 set -euo pipefail
 bench=$1
 shift
