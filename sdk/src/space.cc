@@ -65,6 +65,12 @@ std::string Space::validate() const {
   return "";
 }
 
+std::size_t Space::box_dim(std::string_view who, std::string_view what) const {
+  if (!is_box())
+    throw std::invalid_argument(std::string(who) + ": expected a Box " + std::string(what) + " space, got " + describe());
+  return dim();
+}
+
 std::string Space::describe() const {
   std::ostringstream os;
   if (kind_ == Kind::discrete) {

@@ -128,13 +128,6 @@ const ConfigSchema<DoraExplorer::Config>& DoraExplorer::config_schema() {
 
 namespace {
 
-std::size_t checked_obs_dim(const ExplorerContext& context) {
-  if (!context.spec.observation.is_box())
-    throw std::invalid_argument("dora-v1: expected a Box observation space, got " +
-                                context.spec.observation.describe());
-  return context.spec.observation.dim();
-}
-
 // floats of an encoded action: one-hot for Discrete, one per dimension for a Box
 std::size_t encoded_action_dim(const Space& action) {
   return action.is_discrete() ? static_cast<std::size_t>(action.n()) : action.dim();
@@ -151,7 +144,7 @@ std::vector<int> layer_sizes(std::size_t input_dim, const DoraExplorer::Config& 
 
 DoraExplorer::DoraExplorer(Config config, const ExplorerContext& context)
     : config_(config),
-      obs_dim_(checked_obs_dim(context)),
+      obs_dim_(context.spec.observation.box_dim("dora-v1", "observation")),
       act_dim_(context.spec.action.dim()),
       input_dim_(obs_dim_ + encoded_action_dim(context.spec.action)),
       action_space_(context.spec.action),

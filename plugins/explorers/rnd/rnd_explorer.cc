@@ -29,14 +29,6 @@ const ConfigSchema<RndExplorer::Config>& RndExplorer::config_schema() {
 }
 
 namespace {
-// The observation space must be a box: RND's networks read floats.
-std::size_t checked_obs_dim(const ExplorerContext& context) {
-  if (!context.spec.observation.is_box())
-    throw std::invalid_argument("rnd-v1: expected a Box observation space, got " +
-                                context.spec.observation.describe());
-  return context.spec.observation.dim();
-}
-
 bonus::RndConfig with_threads(bonus::RndConfig config, int threads) {
   config.threads = threads;
   return config;
@@ -45,7 +37,7 @@ bonus::RndConfig with_threads(bonus::RndConfig config, int threads) {
 
 RndExplorer::RndExplorer(Config config, const ExplorerContext& context)
     : config_(config),
-      obs_dim_(checked_obs_dim(context)),
+      obs_dim_(context.spec.observation.box_dim("rnd-v1", "observation")),
       act_dim_(context.spec.action.dim()),
       noise_(config.noise, context.spec.action, context.learner, context.rng.derive("act")),
       rnd_(obs_dim_, with_threads(config.rnd, context.threads), context.rng.derive("rnd")),

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace xplore {
@@ -45,6 +46,9 @@ class Space {
   std::string validate() const;
   // Human-readable form, e.g. "Box(3, [-1, 1])" or "Discrete(6)".
   std::string describe() const;
+  // dim() of a Box; for another kind throws std::invalid_argument("<who>: expected a Box
+  // <what> space, got Discrete(6)"), for a component that reads floats ("rnd-v1", "observation").
+  std::size_t box_dim(std::string_view who, std::string_view what) const;
 
  private:
   Kind kind_ = Kind::box;
