@@ -21,23 +21,26 @@ fi
 
 # The sanitizer build: -O1 keeps Eigen fast enough to test and the build short, and so
 # does the unity build every build of the project is (CMakeLists.txt). Built: every unit
-# test but the physics engines' (MuJoCo's three and Bullet's: their plugins wrap libraries
-# the sanitizers do not instrument, and MuJoCo's alone cost about 2 CPU-minutes to build
-# here and 20 s to run; the Release build runs them), kernel_test (tensorboard, image
-# files), loader_test (the plugin loader over broken fixtures) and what they need, which
-# includes xplore and three plugins, so the bad-manifest corpus and the damaged-checkpoint
-# test run under the sanitizers too. Configured on every run (under a second once
-# configured), so a build-asan/ made with other options takes these.
+# test but the physics engines' (MuJoCo's three and Bullet's cross-engine one: their
+# plugins wrap libraries the sanitizers do not instrument, and MuJoCo's alone cost about 2
+# CPU-minutes to build here and 20 s to run; the Release build runs them; the Bullet
+# plugin is left out, the MuJoCo one stays for nn_bench's HalfCheetah workloads),
+# kernel_test (tensorboard, image files), loader_test (the plugin loader over broken
+# fixtures) and what they need, which includes xplore and three plugins, so the
+# bad-manifest corpus and the damaged-checkpoint test run under the sanitizers too.
+# Configured on every run (under a second once configured), so a build-asan/ made with
+# other options takes these.
 start=$SECONDS
 asan=${XPLORE_ASAN_BUILD_DIR:-$root/build-asan}
 flags="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
 cmake -S "$root" -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" -DCMAKE_SHARED_LINKER_FLAGS="$flags" \
-  -DCMAKE_MODULE_LINKER_FLAGS="$flags" -DXPLORE_EXCLUDE_PLUGINS="mujoco;bullet" -DXPLORE_PYTHON=OFF \
+  -DCMAKE_MODULE_LINKER_FLAGS="$flags" -DXPLORE_EXCLUDE_PLUGINS=bullet -DXPLORE_PYTHON=OFF \
   -DXPLORE_COMPARE_WITH="${XPLORE_BUILD_DIR:-$root/build}/bin/xplore" >/dev/null
 targets=()
 for source in "$root"/tests/unit/*_test.cc; do
   name=$(basename "$source" .cc)
+  [[ $name == mujoco_* ]] && continue
   # a unit test of a plugin left out of the build has no target
   ninja -C "$asan" -t query "$name" >/dev/null 2>&1 && targets+=("$name")
 done
@@ -47,7 +50,11 @@ targets+=(kernel_test loader_test)
 targets+=(qxplore ddqn minatar)
 # and nn_bench, whose every workload runs at 1, 2 and 3 threads on every instruction set
 # (bench.nn_bench_every_workload_and_isa: issue 17's heap corruption was seen there)
-ninja -C "$asan" -t query nn_bench >/dev/null 2>&1 && targets+=(nn_bench)
+if ninja -C "$asan" -t query nn_bench >/dev/null 2>&1; then
+  targets+=(nn_bench)
+else
+  echo "sanitizers: no nn_bench target (Google Benchmark or the MuJoCo plugin missing): its workloads are not run here"
+fi
 cmake --build "$asan" -j "$jobs" --target "${targets[@]}"
 built=$((SECONDS - start))
 # left out of the run: the SIGKILL resume tests (minutes each under ASan: the two that ran
