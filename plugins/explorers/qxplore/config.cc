@@ -5,10 +5,10 @@
 namespace xplore::qxplore {
 
 namespace {
-const std::vector<std::pair<std::string, RewardKind>> kRewardNames = {{"td_abs", RewardKind::td_abs},
-                                                                      {"td_signed", RewardKind::td_signed},
-                                                                      {"reward_prediction", RewardKind::reward_prediction},
-                                                                      {"rnd", RewardKind::rnd}};
+const ChoiceNames<RewardKind> kRewardNames = {{"td_abs", RewardKind::td_abs},
+                                              {"td_signed", RewardKind::td_signed},
+                                              {"reward_prediction", RewardKind::reward_prediction},
+                                              {"rnd", RewardKind::rnd}};
 }  // namespace
 
 const ConfigSchema<Config>& config_schema() {
@@ -58,10 +58,6 @@ const ConfigSchema<Config>& config_schema() {
   return schema;
 }
 
-const char* reward_name(RewardKind kind) {
-  for (const auto& [name, value] : kRewardNames)
-    if (value == kind) return name.c_str();
-  return "?";
-}
+const char* reward_name(RewardKind kind) { return choice_name(kRewardNames, kind); }
 
 }  // namespace xplore::qxplore

@@ -12,7 +12,8 @@
 namespace xplore::ddqn {
 namespace {
 
-const char* optimizer_name(OptimizerKind k) { return k == OptimizerKind::adam ? "adam" : "rmsprop"; }
+const ChoiceNames<OptimizerKind> kOptimizerNames = {{"rmsprop", OptimizerKind::rmsprop}, {"adam", OptimizerKind::adam}};
+const char* optimizer_name(OptimizerKind k) { return choice_name(kOptimizerNames, k); }
 
 // Rejects spaces the learner cannot drive, saying what it found.
 void check_spec(const EnvSpec& spec) {
@@ -77,7 +78,7 @@ const ConfigSchema<Config>& config_schema() {
           "false: max over the target network");
     s.add("gamma", &Config::gamma, "discount factor").range(0.0, 1.0);
     s.add("lr", &Config::lr, "learning rate of the optimiser").range(1e-9, 1.0);
-    s.add_choice("optimizer", &Config::optimizer, {{"rmsprop", OptimizerKind::rmsprop}, {"adam", OptimizerKind::adam}},
+    s.add_choice("optimizer", &Config::optimizer, kOptimizerNames,
                  "\"rmsprop\" (Dopamine's, centred by default) or \"adam\"");
     s.add("rmsprop_decay", &Config::rmsprop_decay, "RMSProp moving-average factor of squared gradients")
         .range(0.0, 1.0);

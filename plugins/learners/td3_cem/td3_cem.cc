@@ -21,7 +21,8 @@ std::vector<int> layer_sizes(int in, int hidden, int layers, int out) {
   return sizes;
 }
 
-const char* policy_name(PolicyKind p) { return p == PolicyKind::actor ? "actor" : "cem"; }
+const ChoiceNames<PolicyKind> kPolicyNames = {{"cem", PolicyKind::cem}, {"actor", PolicyKind::actor}};
+const char* policy_name(PolicyKind p) { return choice_name(kPolicyNames, p); }
 
 // Rejects action spaces the learner cannot drive, saying what it found.
 void check_spec(const EnvSpec& spec) {
@@ -65,7 +66,7 @@ const ConfigSchema<Config>& config_schema() {
     s.add("cem_elites", &Config::cem_elites, "CEM elites that refit the sampling Gaussian (at most cem_samples)")
         .range(1, 65536);
     s.add("cem_iterations", &Config::cem_iterations, "CEM iterations").range(1, 1000);
-    s.add_choice("policy", &Config::policy, {{"cem", PolicyKind::cem}, {"actor", PolicyKind::actor}},
+    s.add_choice("policy", &Config::policy, kPolicyNames,
                  "\"cem\": CEM over Q1 (QT-Opt/CGP); \"actor\": a tanh actor network (plain TD3)");
     s.check([](const Config& c) {
       if (c.cem_elites > c.cem_samples)

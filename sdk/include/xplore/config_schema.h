@@ -32,6 +32,19 @@ inline double shortest_double(float x) {
 
 }  // namespace detail
 
+// The spellings of an enum's values, as add_choice takes them: one table per enum serves
+// the schema and every place that writes a value's name (a checkpoint, a log line).
+template <class Enum>
+using ChoiceNames = std::vector<std::pair<std::string, Enum>>;
+
+// The name `names` gives `value`; "?" for a value the table lacks.
+template <class Enum>
+const char* choice_name(const ChoiceNames<Enum>& names, Enum value) {
+  for (const auto& [name, v] : names)
+    if (v == value) return name.c_str();
+  return "?";
+}
+
 // The schema of a component whose settings are a `Config` (a struct with a default
 // initialiser per field, or a defaults object given to the constructor: a task's own).
 // Fields no parameter binds keep their default. Declared once, typically in a
@@ -107,14 +120,13 @@ class ConfigSchema {
   // A string parameter naming one of an enum's values; the default is the name of the
   // field's initial value, and the names are the only values accepted.
   template <class Enum>
-  ParamSpec& add_choice(std::string name, Enum Config::*field, std::vector<std::pair<std::string, Enum>> names,
-                        std::string doc) {
+  ParamSpec& add_choice(std::string name, Enum Config::*field, ChoiceNames<Enum> names, std::string doc) {
     return add_choice(std::move(name), [field](Config& c) -> Enum& { return c.*field; }, std::move(names),
                       std::move(doc));
   }
   template <class At, class Enum = std::remove_reference_t<std::invoke_result_t<At, Config&>>>
     requires std::is_invocable_v<At, Config&>
-  ParamSpec& add_choice(std::string name, At at, std::vector<std::pair<std::string, Enum>> names, std::string doc) {
+  ParamSpec& add_choice(std::string name, At at, ChoiceNames<Enum> names, std::string doc) {
     Config defaults = defaults_;
     std::string def;
     std::vector<std::string> choices;
