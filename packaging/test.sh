@@ -30,9 +30,14 @@ fi
 # bad-manifest corpus and the damaged-checkpoint test run under the sanitizers too.
 # Configured on every run (under a second once configured), so a build-asan/ made with
 # other options takes these.
+# UBSan's vptr check is left out: it checks that each call through a polymorphic pointer
+# reaches an object of its dynamic type, which matters for downcasts (the project has none:
+# no static_cast or dynamic_cast to a derived component type) and for calls on a destroyed
+# object (AddressSanitizer's use-after-free sees those), and it cost GCC 12 more than a
+# third of this step's build (kernel's xplore, one unity file: 90 CPU-s with it, 55 without).
 start=$SECONDS
 asan=${XPLORE_ASAN_BUILD_DIR:-$root/build-asan}
-flags="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
+flags="-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
 cmake -S "$root" -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" -DCMAKE_SHARED_LINKER_FLAGS="$flags" \
   -DCMAKE_MODULE_LINKER_FLAGS="$flags" -DXPLORE_EXCLUDE_PLUGINS=bullet -DXPLORE_PYTHON=OFF \

@@ -481,7 +481,8 @@ TEST(NoAllocation, WarmGroupedForwardAllocatesNothingWhicheverThreadTakesWhichCh
   // 2 and 3 threads share the chunks of 10 groups of 100 candidates (chunks of 256 rows
   // cut through groups, so a chunk holds 3 or 4 of them) and 64 groups of 32: the pool
   // hands the chunks out as the threads come, so each call can give a thread a chunk of
-  // another shape than before, and one warm-up call must have sized every thread's scratch
+  // another shape than before, and one warm-up call must have sized every thread's scratch.
+  // 100 calls of each, 1200 chunks for each thread count (300 calls cost 28 s of the suite)
   Mlp critic({23, 256, 256, 1}, Activation::relu);
   Rng rng(6);
   critic.init(rng);
@@ -495,7 +496,7 @@ TEST(NoAllocation, WarmGroupedForwardAllocatesNothingWhicheverThreadTakesWhichCh
     work();
     g_allocs = 0;
     g_counting = true;
-    for (int call = 0; call < 300; ++call) work();
+    for (int call = 0; call < 100; ++call) work();
     g_counting = false;
     EXPECT_EQ(g_allocs.load(), 0) << threads << " threads";
   }
