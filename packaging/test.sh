@@ -40,7 +40,7 @@ asan=${XPLORE_ASAN_BUILD_DIR:-$root/build-asan}
 flags="-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
 cmake -S "$root" -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" -DCMAKE_SHARED_LINKER_FLAGS="$flags" \
-  -DCMAKE_MODULE_LINKER_FLAGS="$flags" -DXPLORE_EXCLUDE_PLUGINS=bullet -DXPLORE_PYTHON=OFF \
+  -DCMAKE_MODULE_LINKER_FLAGS="$flags" -DXPLORE_EXCLUDE_PLUGINS=bullet -DXPLORE_PYTHON=OFF -DXPLORE_TEST_PROGRAM_OPTIMIZE=-O0 \
   -DXPLORE_COMPARE_WITH="${XPLORE_BUILD_DIR:-$root/build}/bin/xplore" >/dev/null
 targets=()
 for source in "$root"/tests/unit/*_test.cc; do
@@ -93,7 +93,7 @@ tsan=${XPLORE_TSAN_BUILD_DIR:-$root/build-tsan}
 flags="-fsanitize=thread -fno-omit-frame-pointer"
 cmake -S "$root" -B "$tsan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" -DCMAKE_SHARED_LINKER_FLAGS="$flags" \
-  -DCMAKE_MODULE_LINKER_FLAGS="$flags" -DXPLORE_EXCLUDE_PLUGINS= -DXPLORE_PYTHON=OFF >/dev/null
+  -DCMAKE_MODULE_LINKER_FLAGS="$flags" -DXPLORE_EXCLUDE_PLUGINS= -DXPLORE_PYTHON=OFF -DXPLORE_TEST_PROGRAM_OPTIMIZE=-O0 >/dev/null
 runs=("nn_gemm_test --gtest_filter=Gemm.ResultsAreBitIdenticalAtAnyThreadCount:GemmPaths.*:ParallelFor.*"
       "nn_mlp_test" "nn_mlp_test baseline")
 tsan_targets=(nn_gemm_test nn_mlp_test)

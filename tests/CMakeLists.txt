@@ -6,9 +6,13 @@ include(GoogleTest)
 # comes from the SDK's and the plugins' own targets at the build's level, the results are
 # the same at any level (no -ffast-math, no contraction: CMakeLists.txt), and -O1 compiles
 # a test program in 40% less time (minatar_test's unit: 16.5 s at -O3, 9.9 s at -O1).
+# The sanitizer builds (packaging/test.sh) take -O0 for it: instrumented, minatar_test's
+# unit compiles 2.9 times faster at -O0 than at -O1 (17 against 49 CPU-s).
 # Not for the benchmarks (tests/bench) or the machine-code check's fixture (tests/isa).
+set(XPLORE_TEST_PROGRAM_OPTIMIZE -O1 CACHE STRING
+    "the optimisation flag of the test programs' own code in Release and RelWithDebInfo builds")
 function(xplore_test_program target)
-  target_compile_options(${target} PRIVATE $<$<CONFIG:Release,RelWithDebInfo>:-O1>)
+  target_compile_options(${target} PRIVATE $<$<CONFIG:Release,RelWithDebInfo>:${XPLORE_TEST_PROGRAM_OPTIMIZE}>)
 endfunction()
 
 # unit tests of the SDK and of first-party components, linked directly against sources
