@@ -7,12 +7,18 @@ include(GoogleTest)
 # the same at any level (no -ffast-math, no contraction: CMakeLists.txt), and -O1 compiles
 # a test program in 40% less time (minatar_test's unit: 16.5 s at -O3, 9.9 s at -O1).
 # The sanitizer builds (packaging/test.sh) take -O0 for it: instrumented, minatar_test's
-# unit compiles 2.9 times faster at -O0 than at -O1 (17 against 49 CPU-s).
+# unit compiles 2.9 times faster at -O0 than at -O1 (17 against 49 CPU-s). nn_gemm_test
+# keeps -O1 there: its own code computes the reference products, whose loops took 4.5
+# times longer at -O0 under ASan (the GemmPaths and Gemm cases: 12 s of test time -> 54 s).
 # Not for the benchmarks (tests/bench) or the machine-code check's fixture (tests/isa).
 set(XPLORE_TEST_PROGRAM_OPTIMIZE -O1 CACHE STRING
     "the optimisation flag of the test programs' own code in Release and RelWithDebInfo builds")
 function(xplore_test_program target)
-  target_compile_options(${target} PRIVATE $<$<CONFIG:Release,RelWithDebInfo>:${XPLORE_TEST_PROGRAM_OPTIMIZE}>)
+  set(level ${XPLORE_TEST_PROGRAM_OPTIMIZE})
+  if(target STREQUAL nn_gemm_test)
+    set(level -O1)
+  endif()
+  target_compile_options(${target} PRIVATE $<$<CONFIG:Release,RelWithDebInfo>:${level}>)
 endfunction()
 
 # unit tests of the SDK and of first-party components, linked directly against sources
