@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cmath>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -94,6 +95,19 @@ double bonus_of(DoraExplorer& ex, const std::vector<float>& obs, const std::vect
 }
 
 // ---- E-values ----
+
+TEST(DoraExplorer, RefusesADiscreteObservationSpaceByName) {
+  // DORA's E-network reads floats: the explorer says so, with the space it was given
+  FixedLearner learner({0.0f});
+  ExplorerContext ctx = make_context(Space::box(1, -1.0f, 1.0f), &learner);
+  ctx.spec.observation = Space::discrete(6);
+  try {
+    DoraExplorer ex(small_config(), ctx);
+    FAIL() << "a Discrete observation space was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "dora-v1: expected a Box observation space, got Discrete(6)");
+  }
+}
 
 TEST(DoraEValues, StartNearOne) {
   FixedLearner learner({0.0f});

@@ -8,6 +8,7 @@
 #include <atomic>
 #include <cmath>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -258,6 +259,19 @@ void feed(RndExplorer& ex, ReplayBuffer& stream, const std::vector<float>& obs, 
           float reward, const std::vector<float>& next_obs, bool terminated, bool truncated = false) {
   stream.add(obs, action, reward, next_obs, terminated);
   ex.observe(0, TransitionView{obs, action, reward, next_obs, terminated, truncated});
+}
+
+TEST(RndExplorer, RefusesADiscreteObservationSpaceByName) {
+  // RND's networks read floats: the explorer says so, with the space it was given
+  FixedLearner learner({0.0f});
+  ExplorerContext ctx = make_context(Space::box(1, -1.0f, 1.0f), &learner);
+  ctx.spec.observation = Space::discrete(6);
+  try {
+    RndExplorer ex(small_explorer_config(), ctx);
+    FAIL() << "a Discrete observation space was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "rnd-v1: expected a Box observation space, got Discrete(6)");
+  }
 }
 
 TEST(RndExplorer, BatchRewardIsExtrinsicPlusBetaTimesScaledError) {
