@@ -20,7 +20,9 @@ for manifest in "$experiments"/mujoco/ci/*cheetah*.toml "$experiments"/mujoco/ci
   [[ -n $id ]] || { echo "FAIL: no mujoco env id in $manifest"; exit 1; }
   bullet_id=bullet/${id#mujoco/}
   extra=()
-  [[ $manifest == */ci/* ]] || extra=("${tiny[@]}")
+  # (matched below the experiments folder: a checkout whose own path holds a ci/ folder,
+  # such as a clone in /tmp/ci, ran the full 300k-step manifests)
+  [[ ${manifest#"$experiments"/} == mujoco/ci/* ]] || extra=("${tiny[@]}")
   name=$(basename "$(dirname "$manifest")")_$(basename "$manifest" .toml)
   log=$work/$name.log
   if ! "$xplore" run "$manifest" --force --set trainer.progress=false --set run.output="$work/runs" \
