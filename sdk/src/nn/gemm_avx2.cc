@@ -229,6 +229,11 @@ void tile(Index kc, const APanel& a, const float* bj, Index ldb, Index n, Index 
 // few L1 sets and miss on every pass of a row block; a packed panel (16 KiB at kc 256) stays
 // in L1 for every row block of the range.
 void pack_b(const float* bj, Index ldb, Index kc, Index cols, float* panel) {
+  if (cols == kNr) {  // a whole panel: plain loads (a masked load is slower on AMD's cores)
+    for (Index kk = 0; kk < kc; ++kk)
+      for (int v = 0; v < 2; ++v) _mm256_store_ps(panel + kk * kNr + v * kLanes, _mm256_loadu_ps(bj + kk * ldb + v * kLanes));
+    return;
+  }
   const __m256i m[2] = {lanes_mask(cols), lanes_mask(cols - kLanes)};
   for (Index kk = 0; kk < kc; ++kk)
     for (int v = 0; v < 2; ++v)
