@@ -61,6 +61,19 @@ add_compile_options(-ffp-contract=off -fno-math-errno)
 
 include(sdk/cmake/XploreHelpers.cmake)
 
+# Code whose own speed does not matter compiles at XPLORE_COLD_CODE_OPTIMIZE (-O1) in the
+# optimised builds, and at -O0 in packaging/test.sh's sanitizer builds: the command line's
+# parsing and dispatch (kernel/: `xplore`), the conformance harness (sdk/) and the test
+# programs' own code (tests/). What they drive - the SDK, the kernel's library, the
+# plugins - keeps the build's level, and the bits are the same at any level (no
+# contraction, no -ffast-math: above). xplore's command line, one unity file of CLI11's
+# templates, took 47 CPU-s at -O3 against 25 at -O1; a test program's unit 16.5 against 9.9.
+set(XPLORE_COLD_CODE_OPTIMIZE -O1 CACHE STRING
+    "the optimisation flag, in Release and RelWithDebInfo builds, of the command line, the conformance harness and the test programs")
+function(xplore_cold_code target)
+  target_compile_options(${target} PRIVATE $<$<CONFIG:Release,RelWithDebInfo>:${XPLORE_COLD_CODE_OPTIMIZE}>)
+endfunction()
+
 enable_testing()
 # the libFuzzer targets before everything: their build (a clang project of its own, one
 # compiler at a time beside the main build's jobs) is the longest single step, and ninja

@@ -51,6 +51,7 @@ add_library(xplore_conformance STATIC
 )
 add_library(xplore::conformance ALIAS xplore_conformance)
 target_link_libraries(xplore_conformance PUBLIC xplore_sdk GTest::gtest)
+xplore_cold_code(xplore_conformance)
 set_target_properties(xplore_conformance PROPERTIES EXPORT_NAME conformance)
 
 install(TARGETS xplore_sdk xplore_conformance EXPORT xploreTargets

@@ -2,23 +2,19 @@
 # The test suite: unit tests, loader fixtures, conformance, CLI and learning checks.
 include(GoogleTest)
 
-# A test program's own code is compiled at -O1 in the optimised builds: the code it tests
-# comes from the SDK's and the plugins' own targets at the build's level, the results are
-# the same at any level (no -ffast-math, no contraction: CMakeLists.txt), and -O1 compiles
-# a test program in 40% less time (minatar_test's unit: 16.5 s at -O3, 9.9 s at -O1).
-# The sanitizer builds (packaging/test.sh) take -O0 for it: instrumented, minatar_test's
-# unit compiles 2.9 times faster at -O0 than at -O1 (17 against 49 CPU-s). nn_gemm_test
-# keeps -O1 there: its own code computes the reference products, whose loops took 4.5
-# times longer at -O0 under ASan (the GemmPaths and Gemm cases: 12 s of test time -> 54 s).
-# Not for the benchmarks (tests/bench) or the machine-code check's fixture (tests/isa).
-set(XPLORE_TEST_PROGRAM_OPTIMIZE -O1 CACHE STRING
-    "the optimisation flag of the test programs' own code in Release and RelWithDebInfo builds")
+# A test program's own code is cold code (CMakeLists.txt: xplore_cold_code): the code it
+# tests comes from the SDK's and the plugins' own targets at the build's level. Instrumented,
+# minatar_test's unit compiles 2.9 times faster at -O0 than at -O1 (17 against 49 CPU-s).
+# nn_gemm_test keeps -O1 in every build: its own code computes the reference products,
+# whose loops took 4.5 times longer at -O0 under ASan (the GemmPaths and Gemm cases: 12 s
+# of test time -> 54 s). Not for the benchmarks (tests/bench) or the machine-code check's
+# fixture (tests/isa).
 function(xplore_test_program target)
-  set(level ${XPLORE_TEST_PROGRAM_OPTIMIZE})
   if(target STREQUAL nn_gemm_test)
-    set(level -O1)
+    target_compile_options(${target} PRIVATE $<$<CONFIG:Release,RelWithDebInfo>:-O1>)
+  else()
+    xplore_cold_code(${target})
   endif()
-  target_compile_options(${target} PRIVATE $<$<CONFIG:Release,RelWithDebInfo>:${level}>)
 endfunction()
 
 # unit tests of the SDK and of first-party components, linked directly against sources
