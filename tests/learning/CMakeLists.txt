@@ -16,7 +16,7 @@ add_test(NAME learning.pendulum_td3_cem
 set_tests_properties(learning.pendulum_td3_cem PROPERTIES LABELS learning TIMEOUT 600)
 
 # ... and meets the same bar on Gymnasium's own Pendulum-v1, hosted by gymnasium/Env-v0 in
-# the command line's embedded interpreter (issue 19; seed 2: -127.7 at 8000 steps)
+# the command line's embedded interpreter (issue 19; seed 2: -127.6 at 8000 steps)
 if(TARGET gymnasium)
   add_test(NAME learning.pendulum_td3_cem_gymnasium
     COMMAND ${expect} $<TARGET_FILE:xplore> ${PROJECT_SOURCE_DIR}/experiments/pendulum_td3_cem.toml
