@@ -30,17 +30,28 @@ fi
 # bad-manifest corpus and the damaged-checkpoint test run under the sanitizers too.
 # Configured on every run (under a second once configured), so a build-asan/ made with
 # other options takes these.
-# UBSan's vptr check is left out: it checks that each call through a polymorphic pointer
-# reaches an object of its dynamic type, which matters for downcasts (the project has none:
-# no static_cast or dynamic_cast to a derived component type) and for calls on a destroyed
-# object (AddressSanitizer's use-after-free sees those), and it cost GCC 12 more than a
-# third of this step's build (kernel's xplore, one unity file: 90 CPU-s with it, 55 without).
+# Four of UBSan's checks are left out, each of them either ASan's work already or needless
+# here, and together the larger part of this step's build:
+# - vptr: that each call through a polymorphic pointer reaches an object of its dynamic
+#   type, which matters for downcasts (the project has none: no static_cast or
+#   dynamic_cast to a derived component type) and for calls on a destroyed object
+#   (AddressSanitizer's use-after-free sees those). It cost GCC 12 more than a third of
+#   this step's build (kernel's xplore, one unity file: 90 CPU-s with it, 55 without).
+# - object-size and pointer-overflow: an access past an object, and pointer arithmetic
+#   that wraps, which AddressSanitizer reports as the out-of-bounds access it leads to.
+# - null: a null pointer dereferenced, which AddressSanitizer reports as a SEGV at address
+#   0 with the stack, as it does every wild access.
+#   The three cost GCC 12 20-30% of a unity file instrumented (the SDK's unity_1: 48.5
+#   CPU-s with them, 40.4 without object-size and pointer-overflow; the kernel's unity_0:
+#   52.7 and 37.0 without the three; qxplore_test's: 19.2 and 14.5).
+# UBSan's other checks stay: signed overflow, shifts, alignment, bounds of arrays,
+# enum and bool loads, float-to-int conversions, a missing return, unreachable code.
 start=$SECONDS
 asan=${XPLORE_ASAN_BUILD_DIR:-$root/build-asan}
-flags="-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
+flags="-fsanitize=address,undefined -fno-sanitize=vptr,object-size,pointer-overflow,null -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
 cmake -S "$root" -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" -DCMAKE_SHARED_LINKER_FLAGS="$flags" \
-  -DCMAKE_MODULE_LINKER_FLAGS="$flags" -DXPLORE_EXCLUDE_PLUGINS=bullet -DXPLORE_PYTHON=OFF -DXPLORE_TEST_PROGRAM_OPTIMIZE=-O0 \
+  -DCMAKE_MODULE_LINKER_FLAGS="$flags" -DXPLORE_EXCLUDE_PLUGINS=bullet -DXPLORE_PYTHON=OFF -DXPLORE_COLD_CODE_OPTIMIZE=-O0 \
   -DXPLORE_COMPARE_WITH="${XPLORE_BUILD_DIR:-$root/build}/bin/xplore" >/dev/null
 targets=()
 for source in "$root"/tests/unit/*_test.cc; do
@@ -93,7 +104,7 @@ tsan=${XPLORE_TSAN_BUILD_DIR:-$root/build-tsan}
 flags="-fsanitize=thread -fno-omit-frame-pointer"
 cmake -S "$root" -B "$tsan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" -DCMAKE_SHARED_LINKER_FLAGS="$flags" \
-  -DCMAKE_MODULE_LINKER_FLAGS="$flags" -DXPLORE_EXCLUDE_PLUGINS= -DXPLORE_PYTHON=OFF -DXPLORE_TEST_PROGRAM_OPTIMIZE=-O0 >/dev/null
+  -DCMAKE_MODULE_LINKER_FLAGS="$flags" -DXPLORE_EXCLUDE_PLUGINS= -DXPLORE_PYTHON=OFF -DXPLORE_COLD_CODE_OPTIMIZE=-O0 >/dev/null
 runs=("nn_gemm_test --gtest_filter=Gemm.ResultsAreBitIdenticalAtAnyThreadCount:GemmPaths.*:ParallelFor.*"
       "nn_mlp_test" "nn_mlp_test baseline")
 tsan_targets=(nn_gemm_test nn_mlp_test)
@@ -103,13 +114,20 @@ if ninja -C "$tsan" -t query training_loop_test >/dev/null 2>&1; then
 fi
 cmake --build "$tsan" -j "$jobs" --target "${tsan_targets[@]}"
 built=$((SECONDS - start))
+# the runs go side by side (one after another they took 26, 5, 15 and 45 s), each into a
+# log of its own, read when it fails
+pids=() names=() logs=()
 for r in "${runs[@]}"; do
   read -r program arg <<<"$r"
   isa="" filter=()
   if [[ $arg == baseline ]]; then isa=baseline; elif [[ -n $arg ]]; then filter=("$arg"); fi
   log=$tsan/$program${isa:+.$isa}.log
   XPLORE_ISA=$isa TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1" "$tsan/bin/$program" --gtest_brief=1 "${filter[@]}" \
-    >"$log" 2>&1 || { status=1; echo "ThreadSanitizer: $program${isa:+ (XPLORE_ISA=$isa)} failed ($log):"; tail -n 40 "$log"; }
+    >"$log" 2>&1 &
+  pids+=($!) names+=("$program${isa:+ (XPLORE_ISA=$isa)}") logs+=("$log")
+done
+for i in "${!pids[@]}"; do
+  wait "${pids[$i]}" || { status=1; echo "ThreadSanitizer: ${names[$i]} failed (${logs[$i]}):"; tail -n 40 "${logs[$i]}"; }
 done
 echo "thread sanitizer: ${#runs[@]} runs of ${#tsan_targets[@]} test programs, built in ${built} s, run in $((SECONDS - start - built)) s ($tsan)"
 exit "$status"
