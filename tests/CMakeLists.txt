@@ -2,6 +2,12 @@
 # The test suite: unit tests, loader fixtures, conformance, CLI and learning checks.
 include(GoogleTest)
 
+# A test of more than about 20 s carries a COST, its seconds on a 2-core machine: CTest
+# starts the costliest first. A fresh build folder (CI's clean clone) has no timings of its
+# own to order by, and in the order of definition the sanitizer build's nn_bench run (97 s
+# there) started last and ran alone for a minute while the other core idled. Once a folder
+# has run its tests, CTest orders by what it measured.
+
 # A test program's own code is cold code (CMakeLists.txt: xplore_cold_code): the code it
 # tests comes from the SDK's and the plugins' own targets at the build's level. Instrumented,
 # minatar_test's unit compiles 2.9 times faster at -O0 than at -O1 (17 against 49 CPU-s).

@@ -49,5 +49,5 @@ endif()
 if(TARGET nn_bench)
   add_test(NAME bench.nn_bench_every_workload_and_isa
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/every_workload.sh $<TARGET_FILE:nn_bench>)
-  set_tests_properties(bench.nn_bench_every_workload_and_isa PROPERTIES LABELS bench TIMEOUT 900)
+  set_tests_properties(bench.nn_bench_every_workload_and_isa PROPERTIES LABELS bench TIMEOUT 900 COST 100)
 endif()

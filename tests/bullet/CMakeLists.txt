@@ -14,5 +14,5 @@ if(TARGET bullet AND TARGET mujoco AND TARGET td3_cem AND TARGET epsilon_greedy)
   add_test(NAME experiment.bullet_transfer
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/transfer.sh $<TARGET_FILE:xplore> ${PROJECT_SOURCE_DIR}/experiments
             ${CMAKE_CURRENT_BINARY_DIR}/transfer)
-  set_tests_properties(experiment.bullet_transfer PROPERTIES LABELS experiment TIMEOUT 600)
+  set_tests_properties(experiment.bullet_transfer PROPERTIES LABELS experiment TIMEOUT 600 COST 50)
 endif()

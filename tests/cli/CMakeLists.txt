@@ -22,7 +22,7 @@ set_tests_properties(cli.disk_too_small_for_checkpoints_is_refused_at_start PROP
 add_test(NAME cli.bad_manifest_corpus
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_manifests.sh $<TARGET_FILE:xplore> ${CMAKE_CURRENT_SOURCE_DIR}/bad_manifests
           ${CMAKE_CURRENT_BINARY_DIR}/bad_manifests)
-set_tests_properties(cli.bad_manifest_corpus PROPERTIES LABELS cli TIMEOUT 300)
+set_tests_properties(cli.bad_manifest_corpus PROPERTIES LABELS cli TIMEOUT 300 COST 20)
 
 # names with quotes, spaces, $(...) and newlines reach no shell and no gnuplot command (issue 17)
 add_test(NAME cli.hostile_names_run_no_command

@@ -43,5 +43,5 @@ foreach(target manifest archive)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.sh ${fuzz_build}/fuzz_${target} ${CMAKE_CURRENT_SOURCE_DIR} ${target}
             ${CMAKE_CURRENT_BINARY_DIR}/work/${target} ${XPLORE_FUZZ_SECONDS})
   math(EXPR limit "${XPLORE_FUZZ_SECONDS} + 180")
-  set_tests_properties(fuzz.${target} PROPERTIES LABELS fuzz TIMEOUT ${limit})
+  set_tests_properties(fuzz.${target} PROPERTIES LABELS fuzz TIMEOUT ${limit} COST 30)
 endforeach()

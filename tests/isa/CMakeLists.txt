@@ -9,13 +9,13 @@ function(xplore_same_numbers_case name)
   set(args ${PROJECT_SOURCE_DIR}/tests/cli/data/tiny.toml --set trainer.eval_every=400 ${ARGN})
   add_test(NAME isa.same_numbers_${name}
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/same_numbers.sh $<TARGET_FILE:xplore> ${CMAKE_CURRENT_BINARY_DIR}/${name} ${args})
-  set_tests_properties(isa.same_numbers_${name} PROPERTIES LABELS isa TIMEOUT 600)
+  set_tests_properties(isa.same_numbers_${name} PROPERTIES LABELS isa TIMEOUT 600 COST 20)
   if(XPLORE_COMPARE_WITH)
     add_test(NAME isa.same_numbers_as_other_build_${name}
       COMMAND ${CMAKE_COMMAND} -E env OTHER_XPLORE=$<TARGET_FILE:xplore>
               ${CMAKE_CURRENT_SOURCE_DIR}/same_numbers.sh ${XPLORE_COMPARE_WITH} ${CMAKE_CURRENT_BINARY_DIR}/other_${name}
               ${args})
-    set_tests_properties(isa.same_numbers_as_other_build_${name} PROPERTIES LABELS isa TIMEOUT 900)
+    set_tests_properties(isa.same_numbers_as_other_build_${name} PROPERTIES LABELS isa TIMEOUT 900 COST 30)
   endif()
 endfunction()
 # long enough for the networks to move well away from their start (four evaluations), short

@@ -13,7 +13,7 @@ set_tests_properties(selftest.expect_eval_fails_when_it_should PROPERTIES LABELS
 add_test(NAME learning.pendulum_td3_cem
   COMMAND ${expect} $<TARGET_FILE:xplore> ${PROJECT_SOURCE_DIR}/experiments/pendulum_td3_cem.toml
           ${CMAKE_CURRENT_BINARY_DIR}/pendulum_td3_cem eval_return -200)
-set_tests_properties(learning.pendulum_td3_cem PROPERTIES LABELS learning TIMEOUT 600)
+set_tests_properties(learning.pendulum_td3_cem PROPERTIES LABELS learning TIMEOUT 600 COST 50)
 
 # ... and meets the same bar on Gymnasium's own Pendulum-v1, hosted by gymnasium/Env-v0 in
 # the command line's embedded interpreter (issue 19; seed 2: -127.6 at 8000 steps)
@@ -22,7 +22,7 @@ if(TARGET gymnasium)
     COMMAND ${expect} $<TARGET_FILE:xplore> ${PROJECT_SOURCE_DIR}/experiments/pendulum_td3_cem.toml
             ${CMAKE_CURRENT_BINARY_DIR}/pendulum_td3_cem_gymnasium eval_return -200
             --set "env={ id = \"gymnasium/Env-v0\", gymnasium_id = \"Pendulum-v1\" }")
-  set_tests_properties(learning.pendulum_td3_cem_gymnasium PROPERTIES LABELS learning TIMEOUT 600)
+  set_tests_properties(learning.pendulum_td3_cem_gymnasium PROPERTIES LABELS learning TIMEOUT 600 COST 50)
 endif()
 
 # TD3 (td3_cem's actor option) at RLtools' benchmark settings, the speed check's manifest,
@@ -60,7 +60,7 @@ set(seeds ${CMAKE_CURRENT_SOURCE_DIR}/seeds_reaching.sh)
 add_test(NAME learning.minatar_breakout_ddqn
   COMMAND ${expect} $<TARGET_FILE:xplore> ${PROJECT_SOURCE_DIR}/experiments/minatar/breakout_ddqn.toml
           ${CMAKE_CURRENT_BINARY_DIR}/minatar_breakout_ddqn eval_return 2.0 --set trainer.total_steps=20000)
-set_tests_properties(learning.minatar_breakout_ddqn PROPERTIES LABELS learning TIMEOUT 900)
+set_tests_properties(learning.minatar_breakout_ddqn PROPERTIES LABELS learning TIMEOUT 900 COST 100)
 
 # QXplore and RND find DeepSea's far reward; epsilon-greedy does not (issue 4, the discrete
 # half): on a 13 x 13 DeepSea with bsuite's per-cell action mapping, at the same dueling
@@ -80,12 +80,12 @@ set_tests_properties(learning.minatar_breakout_ddqn PROPERTIES LABELS learning T
 add_test(NAME learning.deep_sea_qxplore
   COMMAND ${seeds} $<TARGET_FILE:xplore> ${PROJECT_SOURCE_DIR}/experiments/deep_sea/deep_sea_qxplore.toml
           ${CMAKE_CURRENT_BINARY_DIR}/deep_sea_qxplore 1,2,3,4,5,6,7 0.9 4 7)
-set_tests_properties(learning.deep_sea_qxplore PROPERTIES LABELS learning TIMEOUT 900)
+set_tests_properties(learning.deep_sea_qxplore PROPERTIES LABELS learning TIMEOUT 900 COST 100)
 add_test(NAME learning.deep_sea_rnd
   COMMAND ${seeds} $<TARGET_FILE:xplore> ${PROJECT_SOURCE_DIR}/experiments/deep_sea/deep_sea_rnd.toml
           ${CMAKE_CURRENT_BINARY_DIR}/deep_sea_rnd 1,2,3,4 0.9 3 4)
-set_tests_properties(learning.deep_sea_rnd PROPERTIES LABELS learning TIMEOUT 900)
+set_tests_properties(learning.deep_sea_rnd PROPERTIES LABELS learning TIMEOUT 900 COST 60)
 add_test(NAME learning.deep_sea_epsilon_greedy
   COMMAND ${seeds} $<TARGET_FILE:xplore> ${PROJECT_SOURCE_DIR}/experiments/deep_sea/deep_sea_epsilon_greedy.toml
           ${CMAKE_CURRENT_BINARY_DIR}/deep_sea_epsilon_greedy 1,2,3 0.9 0 1)
-set_tests_properties(learning.deep_sea_epsilon_greedy PROPERTIES LABELS learning TIMEOUT 900)
+set_tests_properties(learning.deep_sea_epsilon_greedy PROPERTIES LABELS learning TIMEOUT 900 COST 30)

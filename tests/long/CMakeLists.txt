@@ -8,4 +8,4 @@ add_test(NAME long.resident_memory_holds_steady
           ${PROJECT_SOURCE_DIR}/experiments/reference/long_run/manifest.toml ${CMAKE_CURRENT_BINARY_DIR}/work
           --set trainer.total_steps=5000 --set trainer.eval_every=1000 --set trainer.checkpoint_every=2000
           --set trainer.replay_capacity=100000 --set trainer.warmup_steps=1000)
-set_tests_properties(long.resident_memory_holds_steady PROPERTIES LABELS long TIMEOUT 600)
+set_tests_properties(long.resident_memory_holds_steady PROPERTIES LABELS long TIMEOUT 600 COST 45)

@@ -26,4 +26,4 @@ xplore_collect_plugins(${PROJECT_SOURCE_DIR}/plugins plugin_files)
 add_test(NAME packages.deb_build_inspect_check
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/packages.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/work ${plugin_files})
-set_tests_properties(packages.deb_build_inspect_check PROPERTIES LABELS packages TIMEOUT 900)
+set_tests_properties(packages.deb_build_inspect_check PROPERTIES LABELS packages TIMEOUT 900 COST 40)

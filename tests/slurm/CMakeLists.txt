@@ -7,4 +7,4 @@
 add_test(NAME slurm.sweep_array_end_to_end
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_sweep.sh $<TARGET_FILE:xplore> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/work)
-set_tests_properties(slurm.sweep_array_end_to_end PROPERTIES LABELS slurm TIMEOUT 900 SKIP_RETURN_CODE 77)
+set_tests_properties(slurm.sweep_array_end_to_end PROPERTIES LABELS slurm TIMEOUT 900 SKIP_RETURN_CODE 77 COST 35)

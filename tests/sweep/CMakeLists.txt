@@ -14,4 +14,4 @@ set_tests_properties(sweep.local_pool_end_to_end PROPERTIES LABELS sweep TIMEOUT
 add_test(NAME learning.quickstart_qxplore_beats_epsilon_greedy
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_reaching.sh $<TARGET_FILE:xplore> ${PROJECT_SOURCE_DIR}/experiments/quickstart.toml
           ${CMAKE_CURRENT_BINARY_DIR}/quickstart --readme ${PROJECT_SOURCE_DIR}/README.md qxplore:3:3 epsilon_greedy:0:0)
-set_tests_properties(learning.quickstart_qxplore_beats_epsilon_greedy PROPERTIES LABELS learning TIMEOUT 900 PROCESSORS 2)
+set_tests_properties(learning.quickstart_qxplore_beats_epsilon_greedy PROPERTIES LABELS learning TIMEOUT 900 PROCESSORS 2 COST 300)
