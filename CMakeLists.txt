@@ -22,6 +22,10 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(XPLORE_BUILD_TESTS "Build the test suite" ON)
+# OFF: of tests/unit only the programs no sanitizer build runs (the physics engines' and
+# the two learners', whose learning cases run in Release only): packaging/test.sh builds
+# and runs the rest once, under AddressSanitizer and UBSan, when its sanitizer step runs
+option(XPLORE_UNIT_TESTS "Build every unit test program (tests/unit)" ON)
 # the Python package (kernel/python) and the gymnasium env plugin, which need a Python with
 # nanobind and Gymnasium (packaging/python_env.sh makes one)
 option(XPLORE_PYTHON "Build the Python package and the gymnasium plugin" ON)

@@ -1,20 +1,24 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
 # The README's test command: set up, build, and run the whole test suite with CTest (the
-# libFuzzer targets among it, for XPLORE_FUZZ_SECONDS each); then build the unit tests again
-# under AddressSanitizer and UndefinedBehaviorSanitizer, in build-asan/, and run them there;
-# then the thread pool, GEMM, layer and training-loop tests under ThreadSanitizer, in
-# build-tsan/.
+# libFuzzer targets among it, for XPLORE_FUZZ_SECONDS each); then build the unit tests
+# under AddressSanitizer and UndefinedBehaviorSanitizer, in build-asan/, and run them there
+# (the Release build then keeps only the unit tests that step leaves out); then the thread
+# pool, GEMM, layer and training-loop tests under ThreadSanitizer, in build-tsan/.
 # Arguments go to the first ctest; a run given any (a chosen subset) skips the sanitizer
 # step unless XPLORE_SANITIZE=1, and XPLORE_SANITIZE=0 skips it always.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-"$root/packaging/build.sh"
+sanitize=${XPLORE_SANITIZE:-$(($# == 0))}
+# The unit tests build and run once: under the sanitizers when that step runs (all but the
+# physics engines' and the learners' learning cases, which the Release build keeps), else
+# in the Release build. Built twice they cost about 190 CPU-s more (building 140 of it).
+if [[ $sanitize == 1 ]]; then unit=OFF; else unit=ON; fi
+XPLORE_UNIT_TESTS=$unit "$root/packaging/build.sh"
 jobs=$(nproc)
 status=0
 (cd "${XPLORE_BUILD_DIR:-$root/build}" && ctest --output-on-failure -j "$jobs" "$@") || status=$?
 
-sanitize=${XPLORE_SANITIZE:-$(($# == 0))}
 if [[ $sanitize != 1 ]]; then
   exit "$status"
 fi
