@@ -35,7 +35,7 @@ fi
 # Configured on every run (under a second once configured), so a build-asan/ made with
 # other options takes these.
 # Four of UBSan's checks are left out, each of them either ASan's work already or needless
-# here, and together the larger part of this step's build:
+# here, and together a large part of this step's build:
 # - vptr: that each call through a polymorphic pointer reaches an object of its dynamic
 #   type, which matters for downcasts (the project has none: no static_cast or
 #   dynamic_cast to a derived component type) and for calls on a destroyed object
