@@ -243,13 +243,13 @@ std::vector<float> product_on(const d::GemmPath& path, const Problem& p, const E
 }
 
 // The shapes of the path tests: every edge of the 12 x 32 and 6 x 16 tiles, both sides of
-// a k block of 256
+// a k block of 256, and the 32 rows of a 32-unit layer (five 6-row blocks and a 2-row one)
 struct Shape {
   Index m, n, k;
 };
 std::vector<Shape> edge_shapes() {
   std::vector<Shape> shapes;
-  for (Index m : {1, 2, 5, 6, 7, 12, 13, 25, 250})
+  for (Index m : {1, 2, 5, 6, 7, 12, 13, 25, 32, 250})
     for (Index n : {1, 7, 8, 9, 16, 17, 33, 70})
       for (Index k : {1, 9, 256, 300}) shapes.push_back({m, n, k});
   return shapes;
