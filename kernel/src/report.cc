@@ -276,7 +276,10 @@ fs::path write_report(const std::vector<RunRecord>& runs, const ReportOptions& o
   const Groups groups = group_by_task_and_method(all);
 
   std::ostringstream md;
-  md << "# " << fs::absolute(o.out).lexically_normal().filename().string() << ": results\n\n";
+  // the study's name: its folder's, also when the folder is given as "." or with a slash
+  fs::path folder = fs::absolute(o.out).lexically_normal();
+  if (folder.filename().empty()) folder = folder.parent_path();
+  md << "# " << folder.filename().string() << ": results\n\n";
   md << "Made by `xplore report` from " << runs.size()
      << " run folders; run it again on the same folders to make this page again. ";
   md << "Policies an explorer evaluates besides the learner's are their own rows, as `method (policy)` "

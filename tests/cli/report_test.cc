@@ -60,6 +60,7 @@ TEST_F(CliRun, report_gives_the_runs_numbers_settings_provenance_and_notes) {
   const auto r = run("report " + runs.string() + " -o " + report_dir.string() + " --milestones -1e9,1e9");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string md = read(report_dir / "REPORT.md");
+  EXPECT_EQ(md.rfind("# study: results\n", 0), 0u) << md.substr(0, 80);
   EXPECT_EQ(read(report_dir / "figure.png").substr(1, 3), "PNG");
   EXPECT_NE(read(report_dir / "figure.csv").find("qxplore-v1 (qx)"), std::string::npos);
 
@@ -103,6 +104,11 @@ TEST_F(CliRun, report_gives_the_runs_numbers_settings_provenance_and_notes) {
   EXPECT_NE(md.find("- runs: 4,"), std::string::npos) << md;
   // the notes come last, verbatim
   EXPECT_NE(md.find("hand-written reading of the numbers"), std::string::npos);
+
+  // the folder given as "." (a study's own folder, from inside it) keeps the study's name
+  const auto dot = run("report " + runs.string() + " -o " + (report_dir / ".").string() + " --milestones -1e9,1e9");
+  ASSERT_EQ(dot.exit_code, 0) << dot.output;
+  EXPECT_EQ(read(report_dir / "REPORT.md"), md);
 
   // bad input: no runs, or a bad milestone, is an error naming what was wrong
   const auto none = run("report " + report_dir.string() + " -o " + (out / "x").string());
