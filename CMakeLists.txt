@@ -71,7 +71,7 @@ include(sdk/cmake/XploreHelpers.cmake)
 # programs' own code (tests/). What they drive - the SDK, the kernel's library, the
 # plugins - keeps the build's level, and the bits are the same at any level (no
 # contraction, no -ffast-math: above). xplore's command line, one unity file of CLI11's
-# templates, took 47 CPU-s at -O3 against 25 at -O1; a test program's unit 16.5 against 9.9.
+# templates, took 47.5 CPU-s at -O3 against 21.5 at -O1; a test program's unit 16.5 against 9.9.
 set(XPLORE_COLD_CODE_OPTIMIZE -O1 CACHE STRING
     "the optimisation flag, in Release and RelWithDebInfo builds, of the command line, the conformance harness and the test programs")
 function(xplore_cold_code target)

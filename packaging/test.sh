@@ -12,7 +12,8 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 sanitize=${XPLORE_SANITIZE:-$(($# == 0))}
 # The unit tests build and run once: under the sanitizers when that step runs (all but the
 # physics engines' and the learners' learning cases, which the Release build keeps), else
-# in the Release build. Built twice they cost about 190 CPU-s more (building 140 of it).
+# in the Release build. Built twice they cost 150 CPU-s more (a clean build of 2026-12-24:
+# 132 CPU-s building them, 20 running them).
 if [[ $sanitize == 1 ]]; then unit=OFF; else unit=ON; fi
 XPLORE_UNIT_TESTS=$unit "$root/packaging/build.sh"
 jobs=$(nproc)

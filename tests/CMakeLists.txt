@@ -5,7 +5,7 @@ include(GoogleTest)
 # A test of more than about 20 s carries a COST, its seconds on a 2-core machine: CTest
 # starts the costliest first. A fresh build folder (CI's clean clone) has no timings of its
 # own to order by, and in the order of definition the sanitizer build's nn_bench run (97 s
-# there) started last and ran alone for a minute while the other core idled. Once a folder
+# there) started last, and the suite waited on it alone at the end. Once a folder
 # has run its tests, CTest orders by what it measured.
 
 # A test program's own code is cold code (CMakeLists.txt: xplore_cold_code): the code it
