@@ -211,16 +211,65 @@ void tile_rows(Index kc, const APanel& a, const float* bj, Index ldb, const __m2
   else kernel<2, NV, kFull, false>(kc, a.p, a.step, bj, ldb, m, c, ldc, rows, store);
 }
 
-// columns [j, j + 16) of c (fewer at the right edge) from B's panel bj (rows ldb apart)
-void tile(Index kc, const APanel& a, const float* bj, Index ldb, Index n, Index j, float* c, Index ldc, Index rows,
-          const Store& store_at_0) {
+// Where a k block's kernel calls read A: row block i0's APanel. Whole 6-row blocks below
+// full_end read base + i0 * per_row; a last block of fewer rows reads `own` (A read in
+// place: that block packed) or base as well (packed panels, zero rows below A's).
+struct ASource {
+  const float* base;
+  Index per_row;
+  Index step;
+  bool row_major;
+  Index full_end;
+  const float* own;
+
+  APanel at(Index i0) const {
+    if (i0 >= full_end && own) return {own, kMr, false};
+    return {base + i0 * per_row, step, row_major};
+  }
+};
+
+// the Store of the kernel call at row i0, from the one at row 0
+Store at_row(Store s, Index i0, Index ldc) {
+  if (s.row_bias) s.row_bias += i0;
+  if (s.keep) s.keep += i0 * ldc;
+  if (s.dot_w) s.dot_w += i0;
+  return s;
+}
+
+// Rows [i_begin, i_end) of c, 6-row blocks in order, through B's 16-column panel bj (c and
+// store at the panel's first column): whole blocks in one loop with the kernel fixed, then
+// the last block of fewer rows with the smallest kernel that covers it. What a block does
+// is what it did one call at a time; the loop only keeps the set-up per panel.
+template <int NV, bool kFull>
+void row_blocks(Index kc, const ASource& a, Index i_begin, Index i_end, Index m, const float* bj, Index ldb,
+                const __m256i* mask, float* c, Index ldc, const Store& store) {
+  Index i0 = i_begin;
+  const Index whole_end = std::min(i_end, a.full_end);
+  if (a.row_major) {
+    for (; i0 < whole_end; i0 += kMr)
+      kernel<6, NV, kFull, true>(kc, a.base + i0 * a.per_row, a.step, bj, ldb, mask, c + i0 * ldc, ldc, kMr,
+                                 at_row(store, i0, ldc));
+  } else {
+    for (; i0 < whole_end; i0 += kMr)
+      kernel<6, NV, kFull, false>(kc, a.base + i0 * a.per_row, a.step, bj, ldb, mask, c + i0 * ldc, ldc, kMr,
+                                  at_row(store, i0, ldc));
+  }
+  for (; i0 < i_end; i0 += kMr)
+    tile_rows<NV, kFull>(kc, a.at(i0), bj, ldb, mask, c + i0 * ldc, ldc, std::min(kMr, m - i0),
+                         at_row(store, i0, ldc));
+}
+
+// rows [i_begin, i_end) of c's columns [j, j + 16) (fewer at the right edge) from B's
+// panel bj (rows ldb apart), with the kernel for the columns there
+void panel_rows(Index kc, const ASource& a, Index i_begin, Index i_end, Index m, const float* bj, Index ldb,
+                Index n, Index j, float* c, Index ldc, const Store& store_at_0) {
   const Store store = at_column(store_at_0, j);
   const Index left = n - j;
-  const __m256i m[2] = {lanes_mask(left), lanes_mask(left - kLanes)};
-  if (left >= kNr) tile_rows<2, true>(kc, a, bj, ldb, m, c + j, ldc, rows, store);
-  else if (left > kLanes) tile_rows<2, false>(kc, a, bj, ldb, m, c + j, ldc, rows, store);
-  else if (left == kLanes) tile_rows<1, true>(kc, a, bj, ldb, m, c + j, ldc, rows, store);
-  else tile_rows<1, false>(kc, a, bj, ldb, m, c + j, ldc, rows, store);
+  const __m256i mask[2] = {lanes_mask(left), lanes_mask(left - kLanes)};
+  if (left >= kNr) row_blocks<2, true>(kc, a, i_begin, i_end, m, bj, ldb, mask, c + j, ldc, store);
+  else if (left > kLanes) row_blocks<2, false>(kc, a, i_begin, i_end, m, bj, ldb, mask, c + j, ldc, store);
+  else if (left == kLanes) row_blocks<1, true>(kc, a, i_begin, i_end, m, bj, ldb, mask, c + j, ldc, store);
+  else row_blocks<1, false>(kc, a, i_begin, i_end, m, bj, ldb, mask, c + j, ldc, store);
 }
 
 // kc rows of B's 16-column panel at bj (rows ldb apart, `cols` of them there) into
@@ -267,31 +316,25 @@ struct RowRanges {
     // both on the stack (6 + 16 KiB), so no thread has a buffer to grow on its first chunk
     float own[kMr * kKc];                 // the last block of A's rows, packed
     alignas(32) float packed[kKc * kNr];  // B's panel, packed
-    const Index tail = m == 1 ? 0 : m / kMr * kMr;
+    const Index whole = m / kMr * kMr;  // rows of whole 6-row blocks
     for (Index k0 = 0; k0 < k; k0 += kKc) {
       const Index kc = std::min(kKc, k - k0);
-      if (!panels && i_end > tail) {
-        pack_a(a, lda, ta, tail, m - tail, k0, kc, own);
-      }
-      auto panel_of = [&](Index i0) {
-        if (panels) return APanel{panels + i0 * k + k0 * kMr, kMr, false};
-        if (i0 >= tail) return APanel{own, kMr, false};
-        return ta ? APanel{a + k0 * lda + i0, lda, false} : APanel{a + i0 * lda + k0, lda, true};
-      };
+      if (!panels && i_end > whole) pack_a(a, lda, ta, whole, m - whole, k0, kc, own);
+      const ASource source = panels ? ASource{panels + k0 * kMr, k, kMr, false, whole, nullptr}
+                             : ta   ? ASource{a + k0 * lda, 1, lda, false, whole, own}
+                                    : ASource{a + k0, lda, lda, true, whole, own};
       const bool first = k0 == 0, last = k0 + kc == k;
       const bool dot = last && epilogue.dot_out;
-      auto store_of = [&](Index i0) {
-        return Store{!first || epilogue.accumulate,
-                     first && epilogue.row_bias ? epilogue.row_bias + i0 : nullptr,
-                     first ? epilogue.col_bias : nullptr,
-                     epilogue.relu && last,
-                     last && epilogue.keep_positive ? epilogue.keep_positive + i0 * ldc : nullptr,
-                     dot ? epilogue.dot_weights + i0 : nullptr,
-                     dot ? epilogue.dot_out : nullptr,
-                     !last || epilogue.store_c};
-      };
+      const Store store{!first || epilogue.accumulate,
+                        first ? epilogue.row_bias : nullptr,
+                        first ? epilogue.col_bias : nullptr,
+                        epilogue.relu && last,
+                        last ? epilogue.keep_positive : nullptr,
+                        dot ? epilogue.dot_weights : nullptr,
+                        dot ? epilogue.dot_out : nullptr,
+                        !last || epilogue.store_c};
       if (m == 1) {
-        kernel_one_row(kc, panel_of(0).p, *b, k0, c, store_of(0));
+        kernel_one_row(kc, source.at(0).p, *b, k0, c, store);
         continue;
       }
       // a panel of B goes through every row block of the range: packed first where there
@@ -308,8 +351,7 @@ struct RowRanges {
           bj = packed;
           ldb = kNr;
         }
-        for (Index i0 = i_begin; i0 < i_end; i0 += kMr)
-          tile(kc, panel_of(i0), bj, ldb, b->n, j, c + i0 * ldc, ldc, std::min(kMr, m - i0), store_of(i0));
+        panel_rows(kc, source, i_begin, i_end, m, bj, ldb, b->n, j, c, ldc, store);
       }
     }
   }
