@@ -16,6 +16,7 @@ add_library(xplore_sdk SHARED
   src/bonus/rnd.cc
   src/nn/cem.cc
   src/nn/conv.cc
+  src/nn/elites.cc
   src/nn/gemm.cc
   src/nn/gemm_avx2.cc
   src/nn/gemm_avx512.cc

@@ -1,15 +1,18 @@
 // SPDX-License-Identifier: MIT
 // CEM: finds the top of concave quadratics, gets better with iterations, is deterministic
-// for a seed, and answers with the best candidate it scored.
+// for a seed, and answers with the best candidate it scored; its elites are a stable sort's.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <stdexcept>
 #include <vector>
 
+#include "../sdk/src/nn/elites.h"
 #include "xplore/nn/cem.h"
+#include "xplore/nn/isa.h"
 #include "xplore/rng.h"
 
 namespace xplore::nn {
@@ -181,6 +184,42 @@ TEST(Cem, NanScoresNeverWin) {
       &out);
   EXPECT_FALSE(std::isnan(out));
   EXPECT_GT(out, -1.0f);
+}
+
+// The elites of every group are the first k of a stable sort by descending score, on the
+// path of the instruction set in use (eight groups side by side with AVX2, one at a time on
+// the baseline: this test runs on both) and for group counts and k on either side of its
+// limits: scores of few distinct values (ties everywhere), -inf among them, and signed zeros
+TEST(Elites, AreAStableSortsFirstKWithTiesInfinitiesAndSignedZeros) {
+  Rng rng(5);
+  const float values[] = {-std::numeric_limits<float>::infinity(), -1.0f, -0.0f, 0.0f, 0.5f, 2.0f,
+                          std::numeric_limits<float>::infinity()};
+  std::size_t checked = 0;
+  for (const std::size_t samples : {1u, 4u, 7u, 32u, 33u}) {
+    for (std::size_t k = 1; k <= std::min<std::size_t>(samples, 10); ++k) {
+      for (const std::size_t groups : {1u, 7u, 8u, 9u, 17u}) {
+        std::vector<float> scores(groups * samples);
+        for (float& v : scores) {
+          const auto pick = static_cast<std::size_t>(rng.uniform(0.0f, 7.0f));
+          v = (checked % 2 == 0) ? values[std::min<std::size_t>(pick, 6)] : rng.uniform(-1.0f, 1.0f);
+        }
+        std::vector<int> order(groups * k, -1);
+        detail::elites_of_groups(scores.data(), groups, samples, k, order.data());
+        for (std::size_t g = 0; g < groups; ++g) {
+          const float* s = scores.data() + g * samples;
+          std::vector<int> expected(samples);
+          std::iota(expected.begin(), expected.end(), 0);
+          std::stable_sort(expected.begin(), expected.end(), [s](int a, int b) { return s[a] > s[b]; });
+          for (std::size_t e = 0; e < k; ++e)
+            ASSERT_EQ(order[g * k + e], expected[e]) << "samples " << samples << ", k " << k << ", groups " << groups
+                                                     << ", group " << g << ", elite " << e << " on "
+                                                     << isa_name(active_isa());
+        }
+        ++checked;
+      }
+    }
+  }
+  EXPECT_EQ(checked, 5u * (1 + 4 + 7 + 10 + 10));
 }
 
 TEST(Cem, RejectsBadConfigs) {

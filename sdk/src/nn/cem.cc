@@ -5,6 +5,7 @@
 #include "xplore/nn/parallel.h"
 
 #include "blocks.h"
+#include "elites.h"
 
 #include <algorithm>
 #include <cmath>
@@ -77,13 +78,13 @@ struct Cem::Impl {
   int action_dim_ = 0;
   CemConfig config_;
   std::vector<float> mean_, std_, raw_, cand_, scores_, best_score_;
-  std::vector<std::vector<int>> orders_;  // per thread: a group's samples by score
+  std::vector<std::vector<int>> orders_;  // per thread: the elites of a part's groups
   int threads_ = 1;
 
   void maximize(int groups, Rng& rng, const CemScoreFn& score, float* out);
-  // the elites of group g after iteration `it`: the best so far into out, and the
-  // Gaussian refitted unless it is the last iteration
-  void select_elites(std::size_t g, int it, bool last, std::vector<int>& order, float* out);
+  // group g after iteration `it`, its elites (indices, best first) known: the best so far
+  // into out, and the Gaussian refitted to the elites unless it is the last iteration
+  void update_group(std::size_t g, int it, bool last, const int* elites, float* out);
 };
 
 Cem::Cem() = default;
@@ -133,7 +134,7 @@ void Cem::Impl::maximize(int groups, Rng& rng, const CemScoreFn& score, float* o
   grow(scores_, rows);
   grow(best_score_, static_cast<std::size_t>(groups));
   if (orders_.size() < static_cast<std::size_t>(threads_)) orders_.resize(static_cast<std::size_t>(threads_));
-  for (auto& order : orders_) grow(order, samples);
+  for (auto& order : orders_) grow(order, kGroupsPerPart * static_cast<std::size_t>(config_.elites));
   std::fill_n(mean_.begin(), groups * dim, 0.0f);
   std::fill_n(std_.begin(), groups * dim, config_.init_std);
 
@@ -171,32 +172,26 @@ void Cem::Impl::maximize(int groups, Rng& rng, const CemScoreFn& score, float* o
     // one scoring call for every group's candidates
     score(cand_.data(), static_cast<int>(rows), scores_.data());
 
+    // each group's elites (a NaN score counts as -inf), then its best and its Gaussian
     auto select = [&](int part, int worker) {
       const auto [g0, g1] = groups_of(part);
-      for (std::size_t g = g0; g < g1; ++g) select_elites(g, it, last, orders_[static_cast<std::size_t>(worker)], out);
+      float* s = scores_.data() + g0 * samples;
+      for (std::size_t i = 0; i < (g1 - g0) * samples; ++i)
+        if (std::isnan(s[i])) s[i] = -std::numeric_limits<float>::infinity();
+      int* order = orders_[static_cast<std::size_t>(worker)].data();
+      const std::size_t elites = static_cast<std::size_t>(config_.elites);
+      detail::elites_of_groups(s, g1 - g0, samples, elites, order);
+      for (std::size_t g = g0; g < g1; ++g) update_group(g, it, last, order + (g - g0) * elites, out);
     };
     parallel_for(threads, group_parts, select);
   }
 }
 
-void Cem::Impl::select_elites(std::size_t g, int it, bool last, std::vector<int>& order, float* out) {
+void Cem::Impl::update_group(std::size_t g, int it, bool last, const int* order, float* out) {
   const std::size_t dim = static_cast<std::size_t>(action_dim_);
   const std::size_t samples = static_cast<std::size_t>(config_.samples);
   const std::size_t elites = static_cast<std::size_t>(config_.elites);
-  float* s = scores_.data() + g * samples;
-  for (std::size_t i = 0; i < samples; ++i)
-    if (std::isnan(s[i])) s[i] = -std::numeric_limits<float>::infinity();
-
-  // elites: the best `elites` samples of this group, best first, ties to the lower index
-  // (what a partial sort by that order gives), kept by insertion as the samples go past:
-  // most fall below the last elite at one comparison
-  std::size_t kept = 0;
-  for (std::size_t i = 0; i < samples; ++i) {
-    if (kept == elites && !(s[i] > s[order[kept - 1]])) continue;
-    std::size_t at = kept < elites ? kept++ : kept - 1;
-    for (; at > 0 && s[i] > s[order[at - 1]]; --at) order[at] = order[at - 1];
-    order[at] = static_cast<int>(i);
-  }
+  const float* s = scores_.data() + g * samples;
 
   // the best candidate over all iterations is the answer
   const int top = order[0];
