@@ -77,7 +77,9 @@ case $action in
     exit 0
     ;;
   status)
-    state=$(node_state)
+    # without our slurmctld, sinfo would retry its controller for 9 s before saying so
+    state=""
+    alive "$dir/run/slurmctld.pid" && state=$(node_state)
     echo "${state:-down}"
     [[ $state == idle* || $state == mix* || $state == alloc* ]]
     exit

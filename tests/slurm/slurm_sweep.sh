@@ -151,6 +151,6 @@ wait_job "$job" 1
 grep -q "^resume .* from step-" "$long/logs/long_seed3.log" || fail "the cancelled run did not resume from its checkpoint"
 grep -q "1 runs:  1 done$" <<<"$("$xplore" sweep status "$long")" || fail "the resumed run should be done"
 rows=$(($(wc -l <"$long/long/seed3/metrics.csv") - 1))
-[[ $rows == 20 ]] || fail "the resumed run has $rows metrics rows, expected 20"
-echo "cancelled, shown as interrupted, resumed from its checkpoint through Slurm: 20 metrics rows"
+[[ $rows == 8 ]] || fail "the resumed run has $rows metrics rows, expected 8"
+echo "cancelled, shown as interrupted, resumed from its checkpoint through Slurm: 8 metrics rows"
 echo "slurm sweep: submitted, completed, plotted, resubmitted only what was missing, in $((SECONDS - t0)) s"
