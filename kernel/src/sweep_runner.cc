@@ -126,9 +126,25 @@ static bool running_elsewhere(const SweepRun& r) {
   return host != name;
 }
 
+// A value for a #SBATCH line, which ends at its newline: a value holding one would begin a
+// line of its own
+static const std::string& sbatch_value(const std::string& what, const std::string& value) {
+  for (char c : value)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
+      throw std::invalid_argument(what + " holds a control character (a newline?), which a #SBATCH line cannot: " +
+                                  shell_quote(value));
+  return value;
+}
+
 int submit_slurm(const Sweep& sweep, const SweepOptions& o) {
   const fs::path dir = fs::absolute(sweep.dir / "slurm");
   const fs::path script = dir / "array.sbatch";
+  const std::string task_output = (dir / "task-%a.out").string();
+  // what the #SBATCH lines will hold is refused before Slurm is asked anything (squeue
+  // takes 9 s to say that its controller is down)
+  sbatch_value("the sweep name", sweep.name);
+  sbatch_value("the sweep folder", task_output);
+  for (const auto& a : o.sbatch_args) sbatch_value("--sbatch", a);
   // Slurm's queue first, then the status files: a task that leaves the queue in between has
   // written its final status. Queued tasks are not submitted twice (their runs have no
   // status yet while pending); a run that says it runs on another node but is no longer
@@ -157,14 +173,6 @@ int submit_slurm(const Sweep& sweep, const SweepOptions& o) {
     return 0;
   }
   if (!on_path("sbatch")) throw std::runtime_error("--backend slurm needs sbatch on PATH (a Slurm login node)");
-  // a #SBATCH line ends at its newline: a value holding one would begin a line of its own
-  auto directive = [](const std::string& what, const std::string& value) {
-    for (char c : value)
-      if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
-        throw std::invalid_argument(what + " holds a control character (a newline?), which a #SBATCH line cannot: " +
-                                    shell_quote(value));
-    return value;
-  };
   std::string indices;
   for (const SweepRun* r : todo) {
     if (!indices.empty()) indices += ',';
@@ -175,10 +183,10 @@ int submit_slurm(const Sweep& sweep, const SweepOptions& o) {
     std::ofstream out(script, std::ios::trunc);
     out << "#!/bin/bash\n"
         << "# written by xplore sweep: one array task per run; each appends to its own log in ../logs\n"
-        << "#SBATCH --job-name=xplore-" << directive("the sweep name", sweep.name) << "\n"
+        << "#SBATCH --job-name=xplore-" << sweep.name << "\n"
         << "#SBATCH --array=" << indices << "\n"
-        << "#SBATCH --output=" << directive("the sweep folder", (dir / "task-%a.out").string()) << "\n";
-    for (const auto& a : o.sbatch_args) out << "#SBATCH " << directive("--sbatch", a) << "\n";
+        << "#SBATCH --output=" << task_output << "\n";
+    for (const auto& a : o.sbatch_args) out << "#SBATCH " << a << "\n";
     std::string cmd;
     for (const auto& a : run_one_args(sweep, o, "\"$SLURM_ARRAY_TASK_ID\"")) {
       cmd += cmd.empty() ? "" : " ";
@@ -193,7 +201,7 @@ int submit_slurm(const Sweep& sweep, const SweepOptions& o) {
   std::fflush(stdout);
   // no shell: sbatch gets the script's path as it is; --output again on its command line,
   // where a folder with spaces needs no quoting
-  Subprocess sbatch({"sbatch", "--output=" + (dir / "task-%a.out").string(), script.string()}, {});
+  Subprocess sbatch({"sbatch", "--output=" + task_output, script.string()}, {});
   return sbatch.wait();
 }
 

@@ -50,11 +50,8 @@ out=$("$xplore" sweep "$work/sweep.toml" --backend slurm --output "$work/"$'a\nb
 code=$?
 set -e
 [[ $code != 0 ]] || fail "a sweep folder with a newline was submitted: $out"
-if command -v sbatch >/dev/null; then
-  grep -q "the sweep folder holds a control character" <<<"$out" || fail "the refusal does not say why: $out"
-else
-  grep -q "needs sbatch on PATH" <<<"$out" || fail "unexpected refusal: $out"
-fi
+# refused first, with or without Slurm here (before squeue, which takes 9 s to find no controller)
+grep -q "the sweep folder holds a control character" <<<"$out" || fail "the refusal does not say why: $out"
 
 pwned=$(find "$work" /tmp -maxdepth 1 -name 'PWNED*' 2>/dev/null; find "$work" -name 'PWNED*' 2>/dev/null)
 [[ -z $pwned ]] || fail "a hidden command ran: $pwned"
