@@ -63,7 +63,7 @@ foreach(src ${unit_sources})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endforeach()
 # the layers once more on the baseline path (Eigen's kernel), whatever this CPU has
-foreach(name IN ITEMS nn_gemm_test nn_mlp_test nn_cem_test nn_conv_test)
+foreach(name IN ITEMS nn_gemm_test nn_mlp_test nn_cem_test nn_conv_test nn_optim_test)
   if(TARGET ${name})
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_PREFIX "baseline_isa."
                          PROPERTIES LABELS unit ENVIRONMENT XPLORE_ISA=baseline)

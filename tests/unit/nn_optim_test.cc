@@ -1,12 +1,16 @@
 // SPDX-License-Identifier: MIT
 // Adam and RMSProp: the first two steps against values worked out by hand (in double,
-// PyTorch's formulas), and checkpoints that continue exactly.
+// PyTorch's formulas), RMSProp bit for bit the scalar formula on every path, and
+// checkpoints that continue exactly.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 #include "xplore/archive.h"
+#include "xplore/nn/isa.h"
 #include "xplore/nn/optim.h"
 
 namespace xplore::nn {
@@ -67,6 +71,43 @@ TEST(RmsProp, MomentumMatchesHandComputedFirstTwoSteps) {
     rms.step(p, kGrad1);
     rms.step(p, kGrad2);
     expect_near_all(p, {0.94604598, -1.9590904, 0.531619444}, 1e-6);
+  }
+}
+
+// RMSProp's step is the scalar formula's float operations in their order, bit for bit, on
+// the path of the instruction set in use (this test also runs with XPLORE_ISA=baseline):
+// 1037 parameters (a tail past any vector width), four steps, each mode
+TEST(RmsProp, StepIsTheScalarFormulaBitForBit) {
+  constexpr std::size_t kN = 1037;
+  for (const RmsPropConfig c : {RmsPropConfig{0.01f, 0.95f, 1e-5f, 0.0f, false}, RmsPropConfig{0.01f, 0.95f, 1e-5f, 0.0f, true},
+                                RmsPropConfig{0.02f, 0.9f, 1e-4f, 0.9f, true}, RmsPropConfig{0.02f, 0.9f, 1e-4f, 0.5f, false}}) {
+    RmsProp rms(kN, c);
+    std::vector<float> p(kN), g(kN), want(kN), sq(kN, 0.0f), mean(kN, 0.0f), mom(kN, 0.0f);
+    for (std::size_t i = 0; i < kN; ++i) p[i] = want[i] = std::cos(0.11f * static_cast<float>(i));
+    for (int step = 0; step < 4; ++step) {
+      for (std::size_t i = 0; i < kN; ++i) g[i] = std::sin(0.37f * static_cast<float>(i) + static_cast<float>(step)) + 0.5f * p[i];
+      rms.step(p, g);
+      for (std::size_t i = 0; i < kN; ++i) {
+        sq[i] = c.decay * sq[i] + (1.0f - c.decay) * (g[i] * g[i]);
+        float denom;
+        if (c.centered) {
+          mean[i] = c.decay * mean[i] + (1.0f - c.decay) * g[i];
+          denom = std::sqrt(std::max(0.0f, sq[i] - mean[i] * mean[i])) + c.eps;
+        } else {
+          denom = std::sqrt(sq[i]) + c.eps;
+        }
+        if (c.momentum > 0.0f) {
+          mom[i] = c.momentum * mom[i] + g[i] / denom;
+          want[i] = want[i] - c.lr * mom[i];
+        } else {
+          want[i] = want[i] - (c.lr * g[i]) / denom;
+        }
+      }
+      for (std::size_t i = 0; i < kN; ++i)
+        ASSERT_EQ(std::memcmp(&p[i], &want[i], sizeof(float)), 0)
+            << "parameter " << i << " after step " << step + 1 << ": " << p[i] << " against " << want[i] << " (centred "
+            << c.centered << ", momentum " << c.momentum << ", " << isa_name(active_isa()) << ")";
+    }
   }
 }
 

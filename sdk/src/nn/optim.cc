@@ -118,6 +118,66 @@ struct AdamStep {
     }
   }
 }
+// One RMSProp step over [0, n), 8 at a time, a tail of fewer through a zero-padded copy:
+// the operations of RmsProp::step's blocks in their order (no FMA; the ReLU-like max with
+// Eigen's argument order, max(0, x), so a NaN goes through as it does there), so both give
+// the same bits. Block expressions of Eigen compiled for baseline x86-64 took 19% of a
+// MinAtar Breakout DDQN run (perf record), 4 floats at a time through copies.
+struct RmsPropStep {
+  float alpha, lr, eps, momentum;
+  bool centered;
+  float* params;
+  const float* grads;
+  float* sq;
+  float* mean;
+  float* mom;
+};
+
+[[gnu::target("avx2")]] void rmsprop_avx2(const RmsPropStep& job, std::size_t n) {
+  const __m256 va = _mm256_set1_ps(job.alpha), vb = _mm256_set1_ps(1.0f - job.alpha), vlr = _mm256_set1_ps(job.lr),
+               veps = _mm256_set1_ps(job.eps), vmomentum = _mm256_set1_ps(job.momentum), zero = _mm256_setzero_ps();
+  alignas(32) float tail[5][8];
+  for (std::size_t i = 0; i < n; i += 8) {
+    const std::size_t live = std::min<std::size_t>(8, n - i);
+    float *pp = job.params + i, *sp = job.sq + i, *mp = job.mean + i, *op = job.mom + i;
+    const float* gp = job.grads + i;
+    if (live < 8) {
+      for (auto& row : tail) std::fill(row, row + 8, 0.0f);
+      std::copy(pp, pp + live, tail[0]);
+      std::copy(gp, gp + live, tail[1]);
+      std::copy(sp, sp + live, tail[2]);
+      std::copy(mp, mp + live, tail[3]);
+      std::copy(op, op + live, tail[4]);
+      pp = tail[0], gp = tail[1], sp = tail[2], mp = tail[3], op = tail[4];
+    }
+    const __m256 g = _mm256_loadu_ps(gp);
+    const __m256 sq = _mm256_add_ps(_mm256_mul_ps(va, _mm256_loadu_ps(sp)), _mm256_mul_ps(vb, _mm256_mul_ps(g, g)));
+    __m256 denom;
+    if (job.centered) {
+      const __m256 mean = _mm256_add_ps(_mm256_mul_ps(va, _mm256_loadu_ps(mp)), _mm256_mul_ps(vb, g));
+      denom = _mm256_add_ps(_mm256_sqrt_ps(_mm256_max_ps(zero, _mm256_sub_ps(sq, _mm256_mul_ps(mean, mean)))), veps);
+      _mm256_storeu_ps(mp, mean);
+    } else {
+      denom = _mm256_add_ps(_mm256_sqrt_ps(sq), veps);
+    }
+    __m256 p = _mm256_loadu_ps(pp);
+    if (job.momentum > 0.0f) {
+      const __m256 mom = _mm256_add_ps(_mm256_mul_ps(vmomentum, _mm256_loadu_ps(op)), _mm256_div_ps(g, denom));
+      p = _mm256_sub_ps(p, _mm256_mul_ps(vlr, mom));
+      _mm256_storeu_ps(op, mom);
+    } else {
+      p = _mm256_sub_ps(p, _mm256_div_ps(_mm256_mul_ps(vlr, g), denom));
+    }
+    _mm256_storeu_ps(pp, p);
+    _mm256_storeu_ps(sp, sq);
+    if (live < 8) {
+      std::copy(tail[0], tail[0] + live, job.params + i);
+      std::copy(tail[2], tail[2] + live, job.sq + i);
+      std::copy(tail[3], tail[3] + live, job.mean + i);
+      std::copy(tail[4], tail[4] + live, job.mom + i);
+    }
+  }
+}
 #endif
 
 }  // namespace
@@ -220,6 +280,14 @@ void RmsProp::step(std::span<float> params, std::span<const float> grads) {
   check_sizes("RmsProp::step", d.sq_.size(), params.size(), grads.size());
   const float alpha = d.config_.decay, lr = d.config_.lr, eps = d.config_.eps;
   const float momentum = d.config_.momentum;
+#if defined(__x86_64__)
+  if (active_isa() != Isa::baseline) {
+    rmsprop_avx2(RmsPropStep{alpha, lr, eps, momentum, d.config_.centered, params.data(), grads.data(), d.sq_.data(),
+                             d.mean_.data(), d.mom_.data()},
+                 d.sq_.size());
+    return;
+  }
+#endif
   Block p, g, sq, mean, mom, denom;
   for (std::size_t i = 0; i < d.sq_.size(); i += kBlock) {
     const std::size_t len = std::min(kBlock, d.sq_.size() - i);
