@@ -4,7 +4,9 @@
 #include "guarded.h"
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <utility>
 
 namespace xplore::kernel {
@@ -28,7 +30,21 @@ decltype(auto) guarded(const std::string& who, const char* what, const RunClock&
 }
 
 // The first non-finite value of `values`, as "NAME[i] VALUE"; empty when all are finite.
+// Whether any value is NaN or infinite (its exponent bits all ones). No early exit, so the
+// compiler vectorises it: the scalar loop that looked for the first one, with a branch per
+// float, was 2.9% of a DeepSea DDQN run (perf record), scanning every batch.
+static bool any_non_finite(std::span<const float> values) {
+  std::uint32_t bad = 0;
+  for (const float x : values) {
+    std::uint32_t bits;
+    std::memcpy(&bits, &x, sizeof bits);
+    bad |= static_cast<std::uint32_t>((bits & 0x7f800000u) == 0x7f800000u);
+  }
+  return bad != 0;
+}
+
 std::string first_non_finite(std::span<const float> values, const char* name) {
+  if (!any_non_finite(values)) return {};
   for (std::size_t i = 0; i < values.size(); ++i)
     if (!std::isfinite(values[i])) {
       char buf[96];
