@@ -80,6 +80,16 @@ struct AdamStep {
   }
 }
 
+// A last vector of fewer than 8 floats goes through zero-padded copies (AVX2's masked
+// stores are slow): copies[b] gets the `live` floats at from[b], zeros after them
+template <std::size_t N>
+void stage_tail(float (&copies)[N][8], const float* const (&from)[N], std::size_t live) {
+  for (std::size_t b = 0; b < N; ++b) {
+    std::fill(copies[b], copies[b] + 8, 0.0f);
+    std::copy(from[b], from[b] + live, copies[b]);
+  }
+}
+
 // The same, 8 at a time (no FMA: the multiplies and adds of the other two); a tail of
 // fewer than 8 goes through a zero-padded copy, as AVX2's masked stores are slow
 [[gnu::target("avx2,fma")]] void adam_range_avx2(const AdamStep& job, std::size_t begin, std::size_t end) {
@@ -96,11 +106,7 @@ struct AdamStep {
     float *pp = params + i, *mp = ms + i, *vp = vs + i;
     const float* gp = grads + i;
     if (live < 8) {
-      for (auto& row : tail) std::fill(row, row + 8, 0.0f);
-      std::copy(pp, pp + live, tail[0]);
-      std::copy(gp, gp + live, tail[1]);
-      std::copy(mp, mp + live, tail[2]);
-      std::copy(vp, vp + live, tail[3]);
+      stage_tail(tail, {pp, gp, mp, vp}, live);
       pp = tail[0], gp = tail[1], mp = tail[2], vp = tail[3];
     }
     const __m256 g = _mm256_loadu_ps(gp);
@@ -118,7 +124,7 @@ struct AdamStep {
     }
   }
 }
-// One RMSProp step over [0, n), 8 at a time, a tail of fewer through a zero-padded copy:
+// One RMSProp step over [0, n), 8 at a time, a tail of fewer through zero-padded copies:
 // the operations of RmsProp::step's blocks in their order (no FMA; the ReLU-like max with
 // Eigen's argument order, max(0, x), so a NaN goes through as it does there), so both give
 // the same bits. Block expressions of Eigen compiled for baseline x86-64 took 19% of a
@@ -142,12 +148,7 @@ struct RmsPropStep {
     float *pp = job.params + i, *sp = job.sq + i, *mp = job.mean + i, *op = job.mom + i;
     const float* gp = job.grads + i;
     if (live < 8) {
-      for (auto& row : tail) std::fill(row, row + 8, 0.0f);
-      std::copy(pp, pp + live, tail[0]);
-      std::copy(gp, gp + live, tail[1]);
-      std::copy(sp, sp + live, tail[2]);
-      std::copy(mp, mp + live, tail[3]);
-      std::copy(op, op + live, tail[4]);
+      stage_tail(tail, {pp, gp, sp, mp, op}, live);
       pp = tail[0], gp = tail[1], sp = tail[2], mp = tail[3], op = tail[4];
     }
     const __m256 g = _mm256_loadu_ps(gp);
