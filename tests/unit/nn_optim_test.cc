@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Adam and RMSProp: the first two steps against values worked out by hand (in double,
-// PyTorch's formulas), RMSProp bit for bit the scalar formula on every path, and
+// PyTorch's formulas), both bit for bit the scalar formula on every path, and
 // checkpoints that continue exactly.
 #include <gtest/gtest.h>
 
@@ -108,6 +108,32 @@ TEST(RmsProp, StepIsTheScalarFormulaBitForBit) {
             << "parameter " << i << " after step " << step + 1 << ": " << p[i] << " against " << want[i] << " (centred "
             << c.centered << ", momentum " << c.momentum << ", " << isa_name(active_isa()) << ")";
     }
+  }
+}
+
+// Adam's step is the scalar formula's float operations in their order, bit for bit, on the
+// path in use (AVX-512, AVX2, or the baseline's Eigen blocks with XPLORE_ISA=baseline);
+// the bias corrections in double, as Adam::step takes them
+TEST(Adam, StepIsTheScalarFormulaBitForBit) {
+  constexpr std::size_t kN = 1037;
+  const AdamConfig c{3e-3f, 0.9f, 0.999f, 1e-8f};
+  Adam adam(kN, c);
+  std::vector<float> p(kN), g(kN), want(kN), m(kN, 0.0f), v(kN, 0.0f);
+  for (std::size_t i = 0; i < kN; ++i) p[i] = want[i] = std::cos(0.11f * static_cast<float>(i));
+  for (int step = 1; step <= 4; ++step) {
+    for (std::size_t i = 0; i < kN; ++i) g[i] = std::sin(0.37f * static_cast<float>(i) + static_cast<float>(step)) + 0.5f * p[i];
+    adam.step(p, g);
+    const auto step_size = static_cast<float>(c.lr / (1.0 - std::pow(static_cast<double>(c.beta1), step)));
+    const auto c2 = static_cast<float>(std::sqrt(1.0 - std::pow(static_cast<double>(c.beta2), step)));
+    for (std::size_t i = 0; i < kN; ++i) {
+      m[i] = c.beta1 * m[i] + (1.0f - c.beta1) * g[i];
+      v[i] = c.beta2 * v[i] + (1.0f - c.beta2) * (g[i] * g[i]);
+      want[i] = want[i] - (step_size * m[i]) / (std::sqrt(v[i]) / c2 + c.eps);
+    }
+    for (std::size_t i = 0; i < kN; ++i)
+      ASSERT_EQ(std::memcmp(&p[i], &want[i], sizeof(float)), 0) << "parameter " << i << " after step " << step << ": "
+                                                                << p[i] << " against " << want[i] << " ("
+                                                                << isa_name(active_isa()) << ")";
   }
 }
 
