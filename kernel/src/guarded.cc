@@ -29,7 +29,6 @@ decltype(auto) guarded(const std::string& who, const char* what, const RunClock&
   }
 }
 
-// The first non-finite value of `values`, as "NAME[i] VALUE"; empty when all are finite.
 // Whether any value is NaN or infinite (its exponent bits all ones). No early exit, so the
 // compiler vectorises it: the scalar loop that looked for the first one, with a branch per
 // float, was 2.9% of a DeepSea DDQN run (perf record), scanning every batch.
@@ -43,6 +42,7 @@ static bool any_non_finite(std::span<const float> values) {
   return bad != 0;
 }
 
+// The first non-finite value of `values`, as "NAME[i] VALUE"; empty when all are finite.
 std::string first_non_finite(std::span<const float> values, const char* name) {
   if (!any_non_finite(values)) return {};
   for (std::size_t i = 0; i < values.size(); ++i)

@@ -84,7 +84,7 @@ struct Cem::Impl {
   void maximize(int groups, Rng& rng, const CemScoreFn& score, float* out);
   // group g after iteration `it`, its elites (indices, best first) known: the best so far
   // into out, and the Gaussian refitted to the elites unless it is the last iteration
-  void update_group(std::size_t g, int it, bool last, const int* elites, float* out);
+  void update_group(std::size_t g, int it, bool last, const int* order, float* out);
 };
 
 Cem::Cem() = default;

@@ -211,19 +211,18 @@ void tile_rows(Index kc, const APanel& a, const float* bj, Index ldb, const __m2
   else kernel<2, NV, kFull, false>(kc, a.p, a.step, bj, ldb, m, c, ldc, rows, store);
 }
 
-// Where a k block's kernel calls read A: row block i0's APanel. Whole 6-row blocks below
-// full_end read base + i0 * per_row; a last block of fewer rows reads `own` (A read in
-// place: that block packed) or base as well (packed panels, zero rows below A's).
+// Where a k block's kernel calls read A: whole 6-row block i0 at base + i0 * per_row; a
+// last block of fewer rows at `own` (A read in place: that block packed), or at base as
+// well (packed panels, zero rows below A's)
 struct ASource {
   const float* base;
   Index per_row;
   Index step;
   bool row_major;
-  Index full_end;
   const float* own;
 
-  APanel at(Index i0) const {
-    if (i0 >= full_end && own) return {own, kMr, false};
+  APanel last_block(Index i0) const {
+    if (own) return {own, kMr, false};
     return {base + i0 * per_row, step, row_major};
   }
 };
@@ -244,7 +243,7 @@ template <int NV, bool kFull>
 void row_blocks(Index kc, const ASource& a, Index i_begin, Index i_end, Index m, const float* bj, Index ldb,
                 const __m256i* mask, float* c, Index ldc, const Store& store) {
   Index i0 = i_begin;
-  const Index whole_end = std::min(i_end, a.full_end);
+  const Index whole_end = std::min(i_end, m / kMr * kMr);
   if (a.row_major) {
     for (; i0 < whole_end; i0 += kMr)
       kernel<6, NV, kFull, true>(kc, a.base + i0 * a.per_row, a.step, bj, ldb, mask, c + i0 * ldc, ldc, kMr,
@@ -254,9 +253,8 @@ void row_blocks(Index kc, const ASource& a, Index i_begin, Index i_end, Index m,
       kernel<6, NV, kFull, false>(kc, a.base + i0 * a.per_row, a.step, bj, ldb, mask, c + i0 * ldc, ldc, kMr,
                                   at_row(store, i0, ldc));
   }
-  for (; i0 < i_end; i0 += kMr)
-    tile_rows<NV, kFull>(kc, a.at(i0), bj, ldb, mask, c + i0 * ldc, ldc, std::min(kMr, m - i0),
-                         at_row(store, i0, ldc));
+  if (i0 < i_end)  // the last block of A, fewer rows
+    tile_rows<NV, kFull>(kc, a.last_block(i0), bj, ldb, mask, c + i0 * ldc, ldc, m - i0, at_row(store, i0, ldc));
 }
 
 // rows [i_begin, i_end) of c's columns [j, j + 16) (fewer at the right edge) from B's
@@ -320,9 +318,9 @@ struct RowRanges {
     for (Index k0 = 0; k0 < k; k0 += kKc) {
       const Index kc = std::min(kKc, k - k0);
       if (!panels && i_end > whole) pack_a(a, lda, ta, whole, m - whole, k0, kc, own);
-      const ASource source = panels ? ASource{panels + k0 * kMr, k, kMr, false, whole, nullptr}
-                             : ta   ? ASource{a + k0 * lda, 1, lda, false, whole, own}
-                                    : ASource{a + k0, lda, lda, true, whole, own};
+      const ASource source = panels ? ASource{panels + k0 * kMr, k, kMr, false, nullptr}
+                             : ta   ? ASource{a + k0 * lda, 1, lda, false, own}
+                                    : ASource{a + k0, lda, lda, true, own};
       const bool first = k0 == 0, last = k0 + kc == k;
       const bool dot = last && epilogue.dot_out;
       const Store store{!first || epilogue.accumulate,
@@ -334,7 +332,7 @@ struct RowRanges {
                         dot ? epilogue.dot_out : nullptr,
                         !last || epilogue.store_c};
       if (m == 1) {
-        kernel_one_row(kc, source.at(0).p, *b, k0, c, store);
+        kernel_one_row(kc, source.last_block(0).p, *b, k0, c, store);  // one row: the last block
         continue;
       }
       // a panel of B goes through every row block of the range: packed first where there

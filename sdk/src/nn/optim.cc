@@ -44,6 +44,16 @@ void check_sizes(const char* who, std::size_t state, std::size_t params, std::si
 }
 
 #if defined(__x86_64__)
+// A last vector of fewer than 8 floats goes through zero-padded copies (AVX2's masked
+// stores are slow): copies[b] gets the `live` floats at from[b], zeros after them
+template <std::size_t N>
+void stage_tail(float (&copies)[N][8], const float* const (&from)[N], std::size_t live) {
+  for (std::size_t b = 0; b < N; ++b) {
+    std::fill(copies[b], copies[b] + 8, 0.0f);
+    std::copy(from[b], from[b] + live, copies[b]);
+  }
+}
+
 // One Adam step's constants and buffers
 struct AdamStep {
   float b1, b2, step_size, sqrt_correction2, eps;
@@ -77,16 +87,6 @@ struct AdamStep {
     _mm512_mask_storeu_ps(ms + i, k, m);
     _mm512_mask_storeu_ps(vs + i, k, v);
     _mm512_mask_storeu_ps(params + i, k, p);
-  }
-}
-
-// A last vector of fewer than 8 floats goes through zero-padded copies (AVX2's masked
-// stores are slow): copies[b] gets the `live` floats at from[b], zeros after them
-template <std::size_t N>
-void stage_tail(float (&copies)[N][8], const float* const (&from)[N], std::size_t live) {
-  for (std::size_t b = 0; b < N; ++b) {
-    std::fill(copies[b], copies[b] + 8, 0.0f);
-    std::copy(from[b], from[b] + live, copies[b]);
   }
 }
 
@@ -124,11 +124,8 @@ void stage_tail(float (&copies)[N][8], const float* const (&from)[N], std::size_
     }
   }
 }
-// One RMSProp step over [0, n), 8 at a time, a tail of fewer through zero-padded copies:
-// the operations of RmsProp::step's blocks in their order (no FMA; the ReLU-like max with
-// Eigen's argument order, max(0, x), so a NaN goes through as it does there), so both give
-// the same bits. Block expressions of Eigen compiled for baseline x86-64 took 19% of a
-// MinAtar Breakout DDQN run (perf record), 4 floats at a time through copies.
+
+// One RMSProp step's constants and buffers
 struct RmsPropStep {
   float alpha, lr, eps, momentum;
   bool centered;
@@ -139,6 +136,11 @@ struct RmsPropStep {
   float* mom;
 };
 
+// One RMSProp step over [0, n), 8 at a time, a tail of fewer through zero-padded copies:
+// the operations of RmsProp::step's blocks in their order (no FMA; the max in Eigen's
+// argument order, max(0, x), so a NaN goes through as it does there), so both give the
+// same bits. Eigen's blocks, compiled for baseline x86-64, 4 floats at a time through
+// copies, took 19% of a MinAtar Breakout DDQN run (perf record).
 [[gnu::target("avx2")]] void rmsprop_avx2(const RmsPropStep& job, std::size_t n) {
   const __m256 va = _mm256_set1_ps(job.alpha), vb = _mm256_set1_ps(1.0f - job.alpha), vlr = _mm256_set1_ps(job.lr),
                veps = _mm256_set1_ps(job.eps), vmomentum = _mm256_set1_ps(job.momentum), zero = _mm256_setzero_ps();
