@@ -13,11 +13,17 @@ common=(--set trainer.progress=false "$@")
 fail() { echo "FAIL: $*"; exit 1; }
 strip() { cut -d, -f1-4,7- "$1"; }  # drop wall_time_s and steps_per_s
 
+started=$(date +%s.%N)
 "$xplore" run "$manifest" --set run.output="$work/reference" --set run.threads=1 "${common[@]}" >"$work/reference.log" ||
   { cat "$work/reference.log"; fail "the reference run failed"; }
 reference=$(find "$work/reference" -name metrics.csv)
 rows_total=$(($(wc -l <"$reference") - 1))
 ((rows_total >= 6)) || fail "the reference run has $rows_total metrics rows; give it at least 6"
+# the time between two metrics rows on this machine (at most 0.2 s): a kill lands a random
+# fraction of it after its row, so however fast the machine, a session still has rows
+# left to kill in (a fixed 0.2 s let a fast machine finish the run inside the delay)
+row_time=$(awk -v t0="$started" -v t1="$(date +%s.%N)" -v n="$rows_total" \
+  'BEGIN { t = (t1 - t0) / n; printf "%.4f", t < 0.2 ? t : 0.2 }')
 
 # rows_of DIR: metrics rows written so far (0 before the file exists)
 rows_of() { if [[ -f $1/metrics.csv ]]; then echo $(($(wc -l <"$1/metrics.csv") - 1)); else echo 0; fi; }
@@ -29,7 +35,7 @@ killed=0
 finished=false
 # a session: start (or resume) the run, wait for a random later metrics row (and for a
 # checkpoint to exist, so every resume has something to restore) plus a random fraction
-# of a second, kill it; stop killing once a session finishes first
+# of a row's time, kill it; stop killing once a session finishes first
 while ((killed < kills)); do
   threads=$((1 + session % 2))
   session=$((session + 1))
@@ -42,7 +48,7 @@ while ((killed < kills)); do
   pid=$!
   before=$( [[ -n $run_dir ]] && rows_of "$run_dir" || echo 0 )
   target=$((before + 1 + RANDOM % 3))
-  jitter=$(awk -v r="$RANDOM" 'BEGIN { printf "%.3f", (r % 200) / 1000.0 }')
+  jitter=$(awk -v r="$RANDOM" -v t="$row_time" 'BEGIN { printf "%.3f", (r % 1000) / 1000.0 * t }')
   for _ in $(seq 1 6000); do
     if [[ -z $run_dir ]]; then
       metrics=$(find "$work/killed" -name metrics.csv 2>/dev/null | head -n 1 || true)
