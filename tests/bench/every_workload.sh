@@ -19,6 +19,12 @@ workloads=(BM_Gemm BM_MlpTrainStep BM_CemAct BM_CemTargets BM_CemTargetsSmall BM
 for isa in "${isas[@]}"; do
   status=0
   out=$(XPLORE_ISA=$isa XPLORE_BENCH_THREADS=1,2,3 "${runner[@]}" "$bench" --benchmark_min_time=0.001 2>&1) || status=$?
+  # a runner may present a CPU of its own: Valgrind's has no AVX-512 (its VEX decodes none),
+  # so nn_bench refuses XPLORE_ISA=avx512 there, which is said, not failed
+  if ((status != 0)) && ((${#runner[@]} > 0)) && grep -q "this CPU supports at most" <<<"$out"; then
+    echo "nn_bench under XPLORE_ISA=$isa: not run, the CPU ${runner[0]} presents lacks it ($(grep -m1 -o "XPLORE_ISA=$isa: this CPU supports at most [a-z0-9]*" <<<"$out"))"
+    continue
+  fi
   ((status == 0)) || { echo "$out"; echo "FAIL: nn_bench under XPLORE_ISA=$isa exited $status"; exit 1; }
   for w in "${workloads[@]}"; do
     grep -q "^$w" <<<"$out" || { echo "$out"; echo "FAIL: $w missing under XPLORE_ISA=$isa"; exit 1; }
