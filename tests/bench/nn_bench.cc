@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -290,8 +291,14 @@ BENCHMARK(BM_EnvStep)->Unit(benchmark::kMicrosecond);
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  xplore::bench::add_fma_peak_context();
-  benchmark::RunSpecifiedBenchmarks();
+  // an XPLORE_ISA the CPU lacks (or a misspelt one) is named and exits 2, as xplore does
+  try {
+    xplore::bench::add_fma_peak_context();
+    benchmark::RunSpecifiedBenchmarks();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "nn_bench: error: %s\n", e.what());
+    return 2;
+  }
   benchmark::Shutdown();
   return 0;
 }
