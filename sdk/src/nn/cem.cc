@@ -32,12 +32,12 @@ using detail::kBlock;
 // groups per part of the work between scoring calls (1024 candidates of 64 samples)
 constexpr std::size_t kGroupsPerPart = 16;
 
-// Block `block` (kBlock pairs) of n standard normals from `rng`'s next ceil(n/2) draws,
-// without drawing them (blocks are independent; the caller discards the draws after):
-// each 64-bit draw gives two 24-bit uniforms, u1 in (0, 1] and u2 in [0, 1), and
-// Box-Muller turns the pair into a cosine normal, to z[0, pairs), and a sine normal, to
-// z[pairs, n)
-void normals_block(const Rng& rng, std::size_t n, std::size_t block, float* z) {
+// Block `block` (kBlock pairs) of n standard normals from the ceil(n/2) draws of `rng`
+// that start `skip` draws ahead, without drawing them (blocks are independent; the caller
+// discards the draws after): each 64-bit draw gives two 24-bit uniforms, u1 in (0, 1] and
+// u2 in [0, 1), and Box-Muller turns the pair into a cosine normal, to z[0, pairs), and a
+// sine normal, to z[pairs, n)
+void normals_block(const Rng& rng, std::uint64_t skip, std::size_t n, std::size_t block, float* z) {
   const std::size_t pairs = (n + 1) / 2;
   const std::size_t i = block * kBlock;
   const std::size_t len = std::min(kBlock, pairs - i);
@@ -45,7 +45,7 @@ void normals_block(const Rng& rng, std::size_t n, std::size_t block, float* z) {
   a.setOnes();
   b.setZero();
   for (std::size_t j = 0; j < len; ++j) {
-    const std::uint64_t bits = rng.peek_u64(i + j);
+    const std::uint64_t bits = rng.peek_u64(skip + i + j);
     a[static_cast<Eigen::Index>(j)] = static_cast<float>((bits >> 40) + 1) * 0x1.0p-24f;
     b[static_cast<Eigen::Index>(j)] = static_cast<float>((bits >> 16) & 0xFFFFFFu) * 0x1.0p-24f;
   }
@@ -60,15 +60,30 @@ void normals_block(const Rng& rng, std::size_t n, std::size_t block, float* z) {
   }
 }
 
-// to[0, n) = tanh(from[0, n))
-void tanh_into(const float* from, float* to, std::size_t n) {
+// One group's n = samples x dim values, kBlock at a time: raw = mean + stddev * noise
+// (value v of the group has dimension v % dim), then cand = tanh(raw). `tile` has room
+// for 2 (kBlock + dim) floats: the Gaussian's parameters repeated along a block.
+void sample_group(const float* mean, const float* stddev, std::size_t dim, const float* noise, std::size_t n,
+                  float* tile, float* raw, float* cand) {
+  const std::size_t width = kBlock + dim;
+  float* mean_tile = tile;
+  float* std_tile = tile + width;
+  for (std::size_t t = 0; t < width; ++t) {
+    mean_tile[t] = mean[t % dim];
+    std_tile[t] = stddev[t % dim];
+  }
   Block in, out;
   for (std::size_t i = 0; i < n; i += kBlock) {
     const std::size_t len = std::min(kBlock, n - i);
+    const float* __restrict m = mean_tile + i % dim;
+    const float* __restrict sd = std_tile + i % dim;
+    const float* __restrict z = noise + i;
+    float* __restrict x = in.data();
     in.setZero();
-    std::memcpy(in.data(), from + i, len * sizeof(float));
+    for (std::size_t j = 0; j < len; ++j) x[j] = m[j] + sd[j] * z[j];
+    std::memcpy(raw + i, x, len * sizeof(float));
     out = in.tanh();
-    std::memcpy(to + i, out.data(), len * sizeof(float));
+    std::memcpy(cand + i, out.data(), len * sizeof(float));
   }
 }
 
@@ -77,7 +92,8 @@ void tanh_into(const float* from, float* to, std::size_t n) {
 struct Cem::Impl {
   int action_dim_ = 0;
   CemConfig config_;
-  std::vector<float> mean_, std_, raw_, cand_, scores_, best_score_;
+  std::vector<float> mean_, std_, noise_, raw_, cand_, scores_, best_score_;
+  std::vector<float> tiles_;  // per thread: sample_group's tile
   std::vector<std::vector<int>> orders_;  // per thread: the elites of a part's groups
   int threads_ = 1;
 
@@ -129,7 +145,10 @@ void Cem::Impl::maximize(int groups, Rng& rng, const CemScoreFn& score, float* o
 
   grow(mean_, groups * dim);
   grow(std_, groups * dim);
+  const std::size_t iterations = static_cast<std::size_t>(config_.iterations);
+  grow(noise_, iterations * values);
   grow(raw_, values);
+  grow(tiles_, static_cast<std::size_t>(threads_) * 2 * (kBlock + dim));
   grow(cand_, values);
   grow(scores_, rows);
   grow(best_score_, static_cast<std::size_t>(groups));
@@ -147,25 +166,31 @@ void Cem::Impl::maximize(int groups, Rng& rng, const CemScoreFn& score, float* o
     const std::size_t g0 = static_cast<std::size_t>(part) * kGroupsPerPart;
     return std::pair{g0, std::min<std::size_t>(static_cast<std::size_t>(groups), g0 + kGroupsPerPart)};
   };
+  // Every iteration's noise at once, shared among all the threads even for one group (the
+  // noise is the largest part of a small problem's work between its scoring calls):
+  // iteration `it` takes the `pairs` draws after the earlier iterations' ones, as if they
+  // were drawn iteration by iteration.
+  const std::size_t blocks = (pairs + kBlock - 1) / kBlock;
+  auto normals = [&](int part, int) {
+    const std::size_t it = static_cast<std::size_t>(part) / blocks, block = static_cast<std::size_t>(part) % blocks;
+    normals_block(rng, it * pairs, values, block, noise_.data() + it * values);
+  };
+  parallel_for(threads_, static_cast<int>(iterations * blocks), normals);
+  rng.discard(iterations * pairs);
+
   for (int it = 0; it < config_.iterations; ++it) {
     const bool last = it + 1 == config_.iterations;
 
     // sample pre-squash values around each group's Gaussian, squash into [-1, 1]
-    auto normals = [&](int block, int) { normals_block(rng, values, static_cast<std::size_t>(block), raw_.data()); };
-    parallel_for(threads, static_cast<int>((pairs + kBlock - 1) / kBlock), normals);
-    rng.discard(pairs);
-    auto sample = [&](int part, int) {
+    const float* noise = noise_.data() + static_cast<std::size_t>(it) * values;
+    auto sample = [&](int part, int worker) {
       const auto [g0, g1] = groups_of(part);
+      float* tile = tiles_.data() + static_cast<std::size_t>(worker) * 2 * (kBlock + dim);
       for (std::size_t g = g0; g < g1; ++g) {
-        const float* mean = mean_.data() + g * dim;
-        const float* stddev = std_.data() + g * dim;
-        for (std::size_t s = 0; s < samples; ++s) {
-          float* x = raw_.data() + (g * samples + s) * dim;
-          for (std::size_t d = 0; d < dim; ++d) x[d] = mean[d] + stddev[d] * x[d];
-        }
+        const std::size_t v = g * samples * dim;
+        sample_group(mean_.data() + g * dim, std_.data() + g * dim, dim, noise + v, samples * dim, tile,
+                     raw_.data() + v, cand_.data() + v);
       }
-      const std::size_t v0 = g0 * samples * dim, v1 = g1 * samples * dim;
-      tanh_into(raw_.data() + v0, cand_.data() + v0, v1 - v0);
     };
     parallel_for(threads, group_parts, sample);
 
