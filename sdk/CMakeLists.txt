@@ -15,6 +15,8 @@ add_library(xplore_sdk SHARED
   src/stats.cc
   src/bonus/rnd.cc
   src/nn/cem.cc
+  src/nn/cem_blocks.cc
+  src/nn/cem_blocks_avx.cc
   src/nn/conv.cc
   src/nn/elites.cc
   src/nn/gemm.cc
@@ -31,6 +33,11 @@ add_library(xplore::sdk ALIAS xplore_sdk)
 # the end of its translation unit: each stays a file of its own in a unity build, so no
 # other source is compiled for an instruction set the CPU may lack.
 set_source_files_properties(src/nn/gemm_avx2.cc src/nn/gemm_avx512.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+# CEM's sampling blocks on Eigen's AVX packets: Eigen picks its packets from the compiler's
+# flags, not from a pragma, so this file alone gets them (no FMA: Eigen's multiply-adds stay
+# a multiply and an add, as in the SSE2 compilation, so both give the same bits).
+set_source_files_properties(src/nn/cem_blocks_avx.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON
+  COMPILE_OPTIONS "-mavx2;-mno-fma")
 target_include_directories(xplore_sdk PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

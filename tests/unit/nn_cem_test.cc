@@ -4,12 +4,16 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
+#include <cstring>
 #include <cmath>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
 #include <vector>
 
+#include "../sdk/src/nn/cem_blocks.h"
 #include "../sdk/src/nn/elites.h"
 #include "xplore/nn/cem.h"
 #include "xplore/nn/isa.h"
@@ -220,6 +224,60 @@ TEST(Elites, AreAStableSortsFirstKWithTiesInfinitiesAndSignedZeros) {
     }
   }
   EXPECT_EQ(checked, 5u * (1 + 4 + 7 + 10 + 10));
+}
+
+// The AVX compilation of CEM's sampling gives the baseline one's bits on every value: the
+// normals of 1.3M random draws and of the extreme ones, and the samples and their tanh over
+// every kind of float (tiny, huge, signed zeros, infinities, NaN), for several dimensions and
+// group sizes that end inside a block.
+TEST(CemBlocks, AvxGivesTheBaselineBits) {
+  if (best_supported_isa() == Isa::baseline) GTEST_SKIP() << "this CPU has no AVX2";
+  const detail::CemBlocks& base = detail::cem_blocks(Isa::baseline);
+  const detail::CemBlocks& avx = detail::cem_blocks(Isa::avx2);
+  auto same_bits = [](const std::vector<float>& a, const std::vector<float>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
+  };
+
+  Rng rng(31);
+  std::vector<std::uint64_t> bits(64);
+  std::vector<float> cos_a(64), sin_a(64), cos_b(64), sin_b(64);
+  for (int block = 0; block < 20000; ++block) {
+    for (auto& b : bits) b = rng.next_u64();
+    if (block == 0) std::fill(bits.begin(), bits.end(), 0);  // u1 = 2^-24, u2 = 0
+    if (block == 1) std::fill(bits.begin(), bits.end(), ~std::uint64_t{0});  // u1 = 1: radius 0
+    const std::size_t len = block % 7 == 0 ? 1 + static_cast<std::size_t>(block) % 64 : 64;
+    const std::size_t sines = block % 5 == 0 ? len - 1 : len;
+    std::fill(cos_a.begin(), cos_a.end(), 0.0f);
+    std::fill(sin_a.begin(), sin_a.end(), 0.0f);
+    cos_b = cos_a;
+    sin_b = sin_a;
+    base.normals(bits.data(), len, cos_a.data(), sin_a.data(), sines);
+    avx.normals(bits.data(), len, cos_b.data(), sin_b.data(), sines);
+    ASSERT_TRUE(same_bits(cos_a, cos_b) && same_bits(sin_a, sin_b)) << "block " << block;
+  }
+
+  const float specials[] = {0.0f, -0.0f, 1e-45f, -1e-40f, 1e-20f, 0.5f, -0.5f, 4.97f, -9.1f, 9.1f, 1e30f,
+                            -1e30f, std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity(),
+                            std::numeric_limits<float>::quiet_NaN()};
+  for (const std::size_t dim : {1u, 3u, 6u, 17u}) {
+    for (const std::size_t samples : {1u, 32u, 64u, 100u}) {
+      const std::size_t n = dim * samples;
+      std::vector<float> mean(dim), stddev(dim), noise(n), tile(2 * (64 + dim));
+      for (int trial = 0; trial < 200; ++trial) {
+        for (auto& m : mean) m = rng.uniform(-3.0f, 3.0f);
+        for (auto& d : stddev) d = rng.uniform(0.0f, 2.0f);
+        for (std::size_t v = 0; v < n; ++v)
+          noise[v] = trial % 4 == 0 ? specials[(v + static_cast<std::size_t>(trial)) % std::size(specials)]
+                                    : rng.uniform(-6.0f, 6.0f);
+        if (trial % 4 == 0) std::fill(stddev.begin(), stddev.end(), 1.0f), std::fill(mean.begin(), mean.end(), 0.0f);
+        std::vector<float> raw_a(n), cand_a(n), raw_b(n), cand_b(n);
+        base.sample_group(mean.data(), stddev.data(), dim, noise.data(), n, tile.data(), raw_a.data(), cand_a.data());
+        avx.sample_group(mean.data(), stddev.data(), dim, noise.data(), n, tile.data(), raw_b.data(), cand_b.data());
+        ASSERT_TRUE(same_bits(raw_a, raw_b) && same_bits(cand_a, cand_b))
+            << "dim " << dim << ", samples " << samples << ", trial " << trial;
+      }
+    }
+  }
 }
 
 TEST(Cem, RejectsBadConfigs) {

@@ -4,7 +4,7 @@
 
 #include "xplore/nn/parallel.h"
 
-#include "blocks.h"
+#include "cem_blocks.h"
 #include "elites.h"
 
 #include <algorithm>
@@ -23,68 +23,24 @@ void grow(std::vector<T>& v, std::size_t n) {
   if (v.size() < n) v.resize(n);
 }
 
-// Eigen's transcendental functions run on aligned fixed-size blocks only, so every element
-// takes the packet path: over an unaligned buffer Eigen would peel a head and tail into
-// scalar code with different rounding, and results would depend on buffer addresses.
-using detail::Block;
-using detail::kBlock;
+// the normals' blocks: kBlock draws, 2 kBlock normals (cem_blocks.h)
+constexpr std::size_t kBlock = 64;
 
 // groups per part of the work between scoring calls (1024 candidates of 64 samples)
 constexpr std::size_t kGroupsPerPart = 16;
 
 // Block `block` (kBlock pairs) of n standard normals from the ceil(n/2) draws of `rng`
 // that start `skip` draws ahead, without drawing them (blocks are independent; the caller
-// discards the draws after): each 64-bit draw gives two 24-bit uniforms, u1 in (0, 1] and
-// u2 in [0, 1), and Box-Muller turns the pair into a cosine normal, to z[0, pairs), and a
-// sine normal, to z[pairs, n)
+// discards the draws after): the cosine normals to z[0, pairs), the sine ones to
+// z[pairs, n)
 void normals_block(const Rng& rng, std::uint64_t skip, std::size_t n, std::size_t block, float* z) {
   const std::size_t pairs = (n + 1) / 2;
   const std::size_t i = block * kBlock;
   const std::size_t len = std::min(kBlock, pairs - i);
-  Block a, b, radius, angle, out;
-  a.setOnes();
-  b.setZero();
-  for (std::size_t j = 0; j < len; ++j) {
-    const std::uint64_t bits = rng.peek_u64(skip + i + j);
-    a[static_cast<Eigen::Index>(j)] = static_cast<float>((bits >> 40) + 1) * 0x1.0p-24f;
-    b[static_cast<Eigen::Index>(j)] = static_cast<float>((bits >> 16) & 0xFFFFFFu) * 0x1.0p-24f;
-  }
-  radius = detail::sqrt_exact(-2.0f * a.log());
-  angle = 6.2831853071795864f * b;
-  out = radius * angle.cos();
-  std::memcpy(z + i, out.data(), len * sizeof(float));
+  std::uint64_t bits[kBlock];
+  for (std::size_t j = 0; j < len; ++j) bits[j] = rng.peek_u64(skip + i + j);
   const std::size_t sines = std::min(len, n - pairs - std::min(n - pairs, i));
-  if (sines) {
-    out = radius * angle.sin();
-    std::memcpy(z + pairs + i, out.data(), sines * sizeof(float));
-  }
-}
-
-// One group's n = samples x dim values, kBlock at a time: raw = mean + stddev * noise
-// (value v of the group has dimension v % dim), then cand = tanh(raw). `tile` has room
-// for 2 (kBlock + dim) floats: the Gaussian's parameters repeated along a block.
-void sample_group(const float* mean, const float* stddev, std::size_t dim, const float* noise, std::size_t n,
-                  float* tile, float* raw, float* cand) {
-  const std::size_t width = kBlock + dim;
-  float* mean_tile = tile;
-  float* std_tile = tile + width;
-  for (std::size_t t = 0; t < width; ++t) {
-    mean_tile[t] = mean[t % dim];
-    std_tile[t] = stddev[t % dim];
-  }
-  Block in, out;
-  for (std::size_t i = 0; i < n; i += kBlock) {
-    const std::size_t len = std::min(kBlock, n - i);
-    const float* __restrict m = mean_tile + i % dim;
-    const float* __restrict sd = std_tile + i % dim;
-    const float* __restrict z = noise + i;
-    float* __restrict x = in.data();
-    in.setZero();
-    for (std::size_t j = 0; j < len; ++j) x[j] = m[j] + sd[j] * z[j];
-    std::memcpy(raw + i, x, len * sizeof(float));
-    out = in.tanh();
-    std::memcpy(cand + i, out.data(), len * sizeof(float));
-  }
+  detail::active_cem_blocks().normals(bits, len, z + i, z + pairs + i, sines);
 }
 
 }  // namespace
@@ -183,12 +139,13 @@ void Cem::Impl::maximize(int groups, Rng& rng, const CemScoreFn& score, float* o
 
     // sample pre-squash values around each group's Gaussian, squash into [-1, 1]
     const float* noise = noise_.data() + static_cast<std::size_t>(it) * values;
+    const detail::CemBlocks& blocks = detail::active_cem_blocks();
     auto sample = [&](int part, int worker) {
       const auto [g0, g1] = groups_of(part);
       float* tile = tiles_.data() + static_cast<std::size_t>(worker) * 2 * (kBlock + dim);
       for (std::size_t g = g0; g < g1; ++g) {
         const std::size_t v = g * samples * dim;
-        sample_group(mean_.data() + g * dim, std_.data() + g * dim, dim, noise + v, samples * dim, tile,
+        blocks.sample_group(mean_.data() + g * dim, std_.data() + g * dim, dim, noise + v, samples * dim, tile,
                      raw_.data() + v, cand_.data() + v);
       }
     };
