@@ -126,6 +126,7 @@ void Cem::Impl::maximize(int groups, Rng& rng, const CemScoreFn& score, float* o
   // noise is the largest part of a small problem's work between its scoring calls):
   // iteration `it` takes the `pairs` draws after the earlier iterations' ones, as if they
   // were drawn iteration by iteration.
+  const detail::CemBlocks& sampling = detail::active_cem_blocks();
   const std::size_t blocks = (pairs + kBlock - 1) / kBlock;
   auto normals = [&](int part, int) {
     const std::size_t it = static_cast<std::size_t>(part) / blocks, block = static_cast<std::size_t>(part) % blocks;
@@ -139,14 +140,13 @@ void Cem::Impl::maximize(int groups, Rng& rng, const CemScoreFn& score, float* o
 
     // sample pre-squash values around each group's Gaussian, squash into [-1, 1]
     const float* noise = noise_.data() + static_cast<std::size_t>(it) * values;
-    const detail::CemBlocks& blocks = detail::active_cem_blocks();
     auto sample = [&](int part, int worker) {
       const auto [g0, g1] = groups_of(part);
       float* tile = tiles_.data() + static_cast<std::size_t>(worker) * 2 * (kBlock + dim);
       for (std::size_t g = g0; g < g1; ++g) {
         const std::size_t v = g * samples * dim;
-        blocks.sample_group(mean_.data() + g * dim, std_.data() + g * dim, dim, noise + v, samples * dim, tile,
-                     raw_.data() + v, cand_.data() + v);
+        sampling.sample_group(mean_.data() + g * dim, std_.data() + g * dim, dim, noise + v, samples * dim, tile,
+                              raw_.data() + v, cand_.data() + v);
       }
     };
     parallel_for(threads, group_parts, sample);
