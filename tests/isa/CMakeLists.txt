@@ -40,4 +40,8 @@ set_target_properties(isa_pragma_leak_fixture PROPERTIES LIBRARY_OUTPUT_DIRECTOR
 add_test(NAME selftest.baseline_code_refuses_a_leaked_target
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/baseline_code.sh $<TARGET_FILE:isa_pragma_leak_fixture>)
 set_tests_properties(selftest.baseline_code_refuses_a_leaked_target PROPERTIES LABELS selftest TIMEOUT 60
-  PASS_REGULAR_EXPRESSION "FAIL: .*use wide vector registers:.*ymm.*xplore_fixture_scale")
+  PASS_REGULAR_EXPRESSION "FAIL: .*use wide vector registers or AVX instructions:.*ymm.*xplore_fixture_scale")
+add_test(NAME selftest.baseline_code_refuses_avx_on_narrow_registers
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/baseline_code.sh $<TARGET_FILE:isa_pragma_leak_fixture>)
+set_tests_properties(selftest.baseline_code_refuses_avx_on_narrow_registers PROPERTIES LABELS selftest TIMEOUT 60
+  PASS_REGULAR_EXPRESSION "avx <xplore_fixture_add>")

@@ -29,7 +29,7 @@ for binary in "${binaries[@]}"; do
     $2 ~ /^v/ && fn !~ /avx2|avx512|__vector\((8|16)\)/ { print "avx " fn }' | sort -u)
   wide=$(objdump -d --no-show-raw-insn "$binary" | grep -c '%[yz]mm' || true)
   if [[ -n $bad ]]; then
-    echo "FAIL: $binary: functions outside the ISA kernels use wide vector registers:"
+    echo "FAIL: $binary: functions outside the ISA kernels use wide vector registers or AVX instructions:"
     head -n 20 <<<"$bad"
     status=1
   else

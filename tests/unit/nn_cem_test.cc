@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <bit>
 #include <cstdint>
 #include <cstring>
 #include <cmath>
@@ -245,7 +244,7 @@ TEST(CemBlocks, AvxGivesTheBaselineBits) {
     for (auto& b : bits) b = rng.next_u64();
     if (block == 0) std::fill(bits.begin(), bits.end(), 0);  // u1 = 2^-24, u2 = 0
     if (block == 1) std::fill(bits.begin(), bits.end(), ~std::uint64_t{0});  // u1 = 1: radius 0
-    const std::size_t len = block % 7 == 0 ? 1 + static_cast<std::size_t>(block) % 64 : 64;
+    const std::size_t len = block > 1 && block % 7 == 0 ? 1 + static_cast<std::size_t>(block) % 64 : 64;
     const std::size_t sines = block % 5 == 0 ? len - 1 : len;
     std::fill(cos_a.begin(), cos_a.end(), 0.0f);
     std::fill(sin_a.begin(), sin_a.end(), 0.0f);
@@ -269,7 +268,10 @@ TEST(CemBlocks, AvxGivesTheBaselineBits) {
         for (std::size_t v = 0; v < n; ++v)
           noise[v] = trial % 4 == 0 ? specials[(v + static_cast<std::size_t>(trial)) % std::size(specials)]
                                     : rng.uniform(-6.0f, 6.0f);
-        if (trial % 4 == 0) std::fill(stddev.begin(), stddev.end(), 1.0f), std::fill(mean.begin(), mean.end(), 0.0f);
+        if (trial % 4 == 0) {  // the special values themselves
+          std::fill(stddev.begin(), stddev.end(), 1.0f);
+          std::fill(mean.begin(), mean.end(), 0.0f);
+        }
         std::vector<float> raw_a(n), cand_a(n), raw_b(n), cand_b(n);
         base.sample_group(mean.data(), stddev.data(), dim, noise.data(), n, tile.data(), raw_a.data(), cand_a.data());
         avx.sample_group(mean.data(), stddev.data(), dim, noise.data(), n, tile.data(), raw_b.data(), cand_b.data());

@@ -33,14 +33,15 @@ constexpr std::size_t kGroupsPerPart = 16;
 // that start `skip` draws ahead, without drawing them (blocks are independent; the caller
 // discards the draws after): the cosine normals to z[0, pairs), the sine ones to
 // z[pairs, n)
-void normals_block(const Rng& rng, std::uint64_t skip, std::size_t n, std::size_t block, float* z) {
+void normals_block(const detail::CemBlocks& sampling, const Rng& rng, std::uint64_t skip, std::size_t n,
+                   std::size_t block, float* z) {
   const std::size_t pairs = (n + 1) / 2;
   const std::size_t i = block * kBlock;
   const std::size_t len = std::min(kBlock, pairs - i);
   std::uint64_t bits[kBlock];
   for (std::size_t j = 0; j < len; ++j) bits[j] = rng.peek_u64(skip + i + j);
   const std::size_t sines = std::min(len, n - pairs - std::min(n - pairs, i));
-  detail::active_cem_blocks().normals(bits, len, z + i, z + pairs + i, sines);
+  sampling.normals(bits, len, z + i, z + pairs + i, sines);
 }
 
 }  // namespace
@@ -130,7 +131,7 @@ void Cem::Impl::maximize(int groups, Rng& rng, const CemScoreFn& score, float* o
   const std::size_t blocks = (pairs + kBlock - 1) / kBlock;
   auto normals = [&](int part, int) {
     const std::size_t it = static_cast<std::size_t>(part) / blocks, block = static_cast<std::size_t>(part) % blocks;
-    normals_block(rng, it * pairs, values, block, noise_.data() + it * values);
+    normals_block(sampling, rng, it * pairs, values, block, noise_.data() + it * values);
   };
   parallel_for(threads_, static_cast<int>(iterations * blocks), normals);
   rng.discard(iterations * pairs);

@@ -5,7 +5,8 @@
 // its 256-bit AVX packets, without FMA, on CPUs with AVX2 (cem_blocks_avx.cc). Eigen's
 // log, sine, cosine and tanh are one algorithm for every packet width, made of multiplies
 // and adds in one order, so both give the same bits (tests/unit/nn_cem_test.cc checks it
-// on millions of values); the wider one takes half the time.
+// on millions of values); the wider one takes about 0.6 of the time (perf record of CEM
+// acting: normals 3.1% -> 1.8%, samples 1.5% -> 1.0% of its samples).
 #pragma once
 
 #include "xplore/nn/isa.h"

@@ -9,7 +9,8 @@
 #include "eigen_core.h"
 
 // No templates or inline functions of the standard library or the SDK's headers below
-// (plain loops and compiler builtins instead): an inline function compiled here for AVX2
+// (plain loops and compiler builtins instead; so blocks.h's Block and sqrt_exact, which the
+// SDK's other element-wise code uses, are written out here again): an inline function compiled here for AVX2
 // could be the copy the linker keeps for the whole library; tests/isa/baseline_code.sh
 // (isa.only_the_kernels_use_wide_vectors) finds any such AVX code outside the kernels.
 namespace xplore::nn::detail::CEM_BLOCKS_NAMESPACE {
@@ -31,8 +32,8 @@ void fill(float* x, std::size_t n, float value) {
 
 void normals(const std::uint64_t* bits, std::size_t len, float* cosines, float* sines, std::size_t sine_count) {
   Floats a, b, radius, angle, out;
-  fill(a.v, kBlock, 1.0f);
-  fill(b.v, kBlock, 0.0f);
+  fill(a.v + len, kBlock - len, 1.0f);  // a block's unused lanes: log(1) = 0, finite
+  fill(b.v + len, kBlock - len, 0.0f);
   for (std::size_t j = 0; j < len; ++j) {
     a.v[j] = static_cast<float>((bits[j] >> 40) + 1) * 0x1.0p-24f;
     b.v[j] = static_cast<float>((bits[j] >> 16) & 0xFFFFFFu) * 0x1.0p-24f;
@@ -68,8 +69,8 @@ void sample_group(const float* mean, const float* stddev, std::size_t dim, const
     const float* __restrict sd = std_tile + i % dim;
     const float* __restrict z = noise + i;
     float* __restrict x = in.v;
-    fill(x, kBlock, 0.0f);
     for (std::size_t j = 0; j < len; ++j) x[j] = m[j] + sd[j] * z[j];
+    fill(x + len, kBlock - len, 0.0f);
     __builtin_memcpy(raw + i, x, len * sizeof(float));
     out.view() = in.view().tanh();
     __builtin_memcpy(cand + i, out.v, len * sizeof(float));

@@ -78,6 +78,8 @@ class Pool {
     progress_.pending.store(participants - 1, std::memory_order_relaxed);
     bump(participants);
     if (sleepers_.load(std::memory_order_seq_cst) > 0) {
+      // a worker counted as sleeping holds the mutex until it waits: taking it here makes
+      // sure the notification finds it waiting
       { std::lock_guard lock(wake_mutex_); }
       wake_.notify_all();
     }
