@@ -42,10 +42,6 @@ struct InPart {
   ~InPart() { t_in_part = false; }
 };
 
-// The words the caller and the workers share sit in two cache lines, so a job moves as few
-// lines between cores as it can (each move costs a few hundred nanoseconds in a VM): the
-// job's description and its generation, written by the caller and read by the workers,
-// and the claims and check-ins, written by both.
 class Pool {
  public:
   ~Pool() {
@@ -65,27 +61,23 @@ class Pool {
       // the new worker starts from the generation before this job's, so however late it
       // starts, it sees this job as new
       const int index = static_cast<int>(workers_.size()) + 1;
-      const std::uint64_t seen = job_.generation.load(std::memory_order_relaxed);
+      const std::uint64_t seen = generation_.load(std::memory_order_relaxed);
       workers_.emplace_back([this, index, seen] { work(index, seen); });
     }
-    job_.fn = fn;
-    job_.context = context;
-    job_.parts = parts;
+    fn_ = fn;
+    context_ = context;
+    parts_ = parts;
     error_ = nullptr;
-    // participant i takes part i first, then the parts after the participants' first ones
-    // one at a time, so uneven parts still share out
-    progress_.next.store(participants, std::memory_order_relaxed);
-    progress_.pending.store(participants - 1, std::memory_order_relaxed);
-    bump(participants);
-    if (sleepers_.load(std::memory_order_seq_cst) > 0) {
-      // a worker counted as sleeping holds the mutex until it waits: taking it here makes
-      // sure the notification finds it waiting
-      { std::lock_guard lock(wake_mutex_); }
-      wake_.notify_all();
+    next_.store(0, std::memory_order_relaxed);
+    pending_.store(participants - 1, std::memory_order_relaxed);
+    {
+      std::lock_guard lock(wake_mutex_);
+      bump(participants);
     }
+    wake_.notify_all();
 
     take_parts(0);
-    while (progress_.pending.load(std::memory_order_acquire) != 0) cpu_relax();
+    while (pending_.load(std::memory_order_acquire) != 0) cpu_relax();
     if (error_) std::rethrow_exception(error_);
   }
 
@@ -94,15 +86,15 @@ class Pool {
   // threads take part. One word, so a worker that sits a job out reads nothing else
   // of it (the caller does not wait for such workers before the next job).
   void bump(int participants) {
-    const std::uint64_t sequence = (job_.generation.load(std::memory_order_relaxed) >> 8) + 1;
-    job_.generation.store(sequence << 8 | static_cast<std::uint64_t>(participants), std::memory_order_seq_cst);
+    const std::uint64_t sequence = (generation_.load(std::memory_order_relaxed) >> 8) + 1;
+    generation_.store(sequence << 8 | static_cast<std::uint64_t>(participants), std::memory_order_release);
   }
 
   void take_parts(int worker) {
-    for (int part = worker; part < job_.parts; part = progress_.next.fetch_add(1, std::memory_order_relaxed)) {
+    for (int part; (part = next_.fetch_add(1, std::memory_order_relaxed)) < parts_;) {
       try {
         const InPart in_part;
-        job_.fn(job_.context, part, worker);
+        fn_(context_, part, worker);
       } catch (...) {
         std::lock_guard lock(error_mutex_);
         if (!error_) error_ = std::current_exception();
@@ -115,22 +107,17 @@ class Pool {
       std::uint64_t now;
       const auto spin_until = std::chrono::steady_clock::now() + kSpin;
       int spins = 0;
-      while ((now = job_.generation.load(std::memory_order_acquire)) == seen) {
+      while ((now = generation_.load(std::memory_order_acquire)) == seen) {
         cpu_relax();
         if (++spins % 64 != 0 || std::chrono::steady_clock::now() < spin_until) continue;
-        // Sleep. The caller reads sleepers_ after it publishes a job and wakes the workers
-        // only when some sleep; both sides use sequentially consistent operations, so
-        // either it sees this increment or this thread sees its job before waiting.
         std::unique_lock lock(wake_mutex_);
-        sleepers_.fetch_add(1, std::memory_order_seq_cst);
-        wake_.wait(lock, [&] { return job_.generation.load(std::memory_order_seq_cst) != seen; });
-        sleepers_.fetch_sub(1, std::memory_order_relaxed);
+        wake_.wait(lock, [&] { return generation_.load(std::memory_order_acquire) != seen; });
       }
       seen = now;
       if (stop_.load(std::memory_order_relaxed)) return;
       if (index < static_cast<int>(now & 0xff)) {
         take_parts(index);
-        progress_.pending.fetch_sub(1, std::memory_order_release);
+        pending_.fetch_sub(1, std::memory_order_release);
       }
     }
   }
@@ -140,22 +127,14 @@ class Pool {
 
   std::mutex wake_mutex_;
   std::condition_variable wake_;
-  std::atomic<int> sleepers_{0};  // workers waiting on wake_
+  std::atomic<std::uint64_t> generation_{0};  // sequence << 8 | participants
   std::atomic<bool> stop_{false};
 
-  // the current job: written by the caller before the generation moves on
-  struct alignas(64) Job {
-    std::atomic<std::uint64_t> generation{0};  // sequence << 8 | participants
-    PartFn fn = nullptr;
-    void* context = nullptr;
-    int parts = 0;
-  } job_;
-  // the next part to claim after the participants' first ones, and the workers still
-  // taking parts
-  struct alignas(64) Progress {
-    std::atomic<int> next{0}, pending{0};
-  } progress_;
-
+  // the current job, written before generation_ moves on
+  PartFn fn_ = nullptr;
+  void* context_ = nullptr;
+  int parts_ = 0;
+  std::atomic<int> next_{0}, pending_{0};
   std::mutex error_mutex_;
   std::exception_ptr error_;
 };
