@@ -149,7 +149,8 @@ void BM_MlpTrainStep(benchmark::State& state) {
   report(state, critic_train_flops(rows), loop);
 }
 
-// CEM over Q for `groups` states at once (one state: acting; 128: the TD target)
+// CEM over Q for `groups` states at once (one state: acting; 128: the TD target), as
+// TD3-CEM runs it
 void run_cem(benchmark::State& state, int groups, const CemShape& c = kPaperCem) {
   Mlp net({c.obs + c.act, c.hidden, c.hidden, 1}, Activation::relu);
   Rng init(1);
@@ -158,15 +159,11 @@ void run_cem(benchmark::State& state, int groups, const CemShape& c = kPaperCem)
   const auto obs = random_values(static_cast<std::size_t>(groups) * c.obs, 2);
   xplore::nn::Cem cem(c.act, {.samples = c.samples, .elites = c.elites, .iterations = c.iterations});
   cem.set_threads(threads_of(state));
-  const xplore::nn::CemScoreFn score = [&](const float* candidates, int rows, float* scores) {
-    const auto q = net.forward_grouped(obs.data(), rows / c.samples, c.obs, candidates, c.samples);
-    std::copy(q.begin(), q.begin() + rows, scores);
-  };
   std::vector<float> best(static_cast<std::size_t>(groups) * c.act);
   Rng rng(4);
   const CpuTimer loop = process_timer();
   for (auto _ : state) {
-    cem.maximize(groups, rng, score, best.data());
+    cem.maximize_critic(groups, rng, net, obs.data(), best.data());
     benchmark::DoNotOptimize(best.data());
   }
   report(state, cem_flops(groups, c), loop);

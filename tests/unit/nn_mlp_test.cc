@@ -293,6 +293,132 @@ TEST(Mlp, GroupedForwardSeesTheCurrentWeightsOnEveryCall) {
   }
 }
 
+// The shapes the grouped forward's tests share: one chunk with its slices (CEM acting),
+// many chunks, groups cut by chunk edges, groups narrower than a slice, a deeper network
+struct GroupedCase {
+  std::vector<int> sizes;
+  Activation hidden;
+  int groups, rows_per_group;
+};
+const std::vector<GroupedCase>& grouped_cases() {
+  static const std::vector<GroupedCase> cases = {
+      {{23, 256, 256, 1}, Activation::relu, 1, 64},  {{23, 256, 256, 1}, Activation::relu, 40, 64},
+      {{23, 64, 64, 1}, Activation::relu, 3, 100},   {{23, 48, 48, 1}, Activation::tanh, 60, 7},
+      {{23, 48, 48, 1}, Activation::relu, 5, 20},    {{23, 32, 40, 24, 1}, Activation::relu, 9, 50},
+      {{23, 32, 40, 24, 1}, Activation::relu, 1, 90},  {{23, 48, 48, 1}, Activation::relu, 2, 35}};
+  return cases;
+}
+
+// begin_grouped_parts' parts, computed one at a time by forward_grouped_part in any order
+// and by any worker, give forward_grouped's values bit for bit
+TEST(Mlp, GroupedPartsGiveForwardGroupedBits) {
+  for (const GroupedCase& c : grouped_cases()) {
+    SCOPED_TRACE(std::to_string(c.groups) + " groups of " + std::to_string(c.rows_per_group));
+    Mlp net(c.sizes, c.hidden);
+    Rng rng(31);
+    net.init(rng);
+    const int rows = c.groups * c.rows_per_group;
+    const std::vector<float> gx = random_vector(static_cast<std::size_t>(c.groups) * 17, rng);
+    const std::vector<float> rx = random_vector(static_cast<std::size_t>(rows) * 6, rng);
+    const auto whole = net.forward_grouped(gx.data(), c.groups, 17, rx.data(), c.rows_per_group);
+    const std::vector<float> expected(whole.begin(), whole.end());
+    for (int workers : {1, 3}) {
+      const std::span<const int> starts = net.begin_grouped_parts(workers, c.groups, 17, c.rows_per_group);
+      ASSERT_GE(starts.size(), 2u);
+      EXPECT_EQ(starts.front(), 0);
+      EXPECT_EQ(starts.back(), rows);
+      if (rows > 256) {
+        EXPECT_EQ(starts[1], 256) << "more than one chunk: the parts are forward_grouped's chunks";
+      }
+      const std::vector<int> parts(starts.begin(), starts.end());
+      std::vector<float> out(expected.size(), std::nanf(""));
+      for (std::size_t p = parts.size() - 1; p-- > 0;)  // last part first
+        net.forward_grouped_part(static_cast<int>(p) % workers, gx.data(), 17, rx.data(), c.rows_per_group, parts[p],
+                                 parts[p + 1] - parts[p], out.data() + parts[p]);
+      EXPECT_EQ(out, expected) << workers << " workers";
+    }
+  }
+}
+
+TEST(Mlp, GroupedPartsNeedTheirWorkersMadeReady) {
+  Mlp net({23, 32, 32, 1}, Activation::relu);
+  Rng rng(2);
+  net.init(rng);
+  const std::vector<float> gx = random_vector(17, rng), rx = random_vector(64 * 6, rng);
+  std::vector<float> out(64);
+  try {
+    net.forward_grouped_part(0, gx.data(), 17, rx.data(), 64, 0, 32, out.data());
+    ADD_FAILURE() << "a part before begin_grouped_parts ran";
+  } catch (const std::logic_error& e) {
+    EXPECT_NE(std::string(e.what()).find("begin_grouped_parts"), std::string::npos) << e.what();
+  }
+  net.begin_grouped_parts(2, 1, 17, 64);
+  EXPECT_THROW(net.forward_grouped_part(2, gx.data(), 17, rx.data(), 64, 0, 32, out.data()), std::logic_error);
+  net.forward_grouped_part(1, gx.data(), 17, rx.data(), 64, 0, 32, out.data());
+  // a forward_grouped in between takes the workers' scratch back
+  net.forward_grouped(gx.data(), 1, 17, rx.data(), 64);
+  EXPECT_THROW(net.forward_grouped_part(0, gx.data(), 17, rx.data(), 64, 0, 32, out.data()), std::logic_error);
+  EXPECT_THROW(net.begin_grouped_parts(0, 1, 17, 64), std::invalid_argument);
+  EXPECT_THROW(net.begin_grouped_parts(1, 1, 24, 64), std::invalid_argument);
+}
+
+// CEM over a critic gives the bits of CEM with a score function calling forward_grouped,
+// at 1, 2 and 3 threads (the parts' sampling and scoring shared among the Cem's threads)
+TEST(Cem, MaximizeCriticGivesMaximizeOverForwardGroupedBits) {
+  for (const GroupedCase& c : grouped_cases()) {
+    SCOPED_TRACE(std::to_string(c.groups) + " groups of " + std::to_string(c.rows_per_group));
+    Mlp critic(c.sizes, c.hidden);
+    Rng rng(8);
+    critic.init(rng);
+    const std::vector<float> states = random_vector(static_cast<std::size_t>(c.groups) * 17, rng);
+    const CemConfig config{.samples = c.rows_per_group, .elites = std::min(6, c.rows_per_group), .iterations = 3};
+    Cem reference(6, config);
+    const CemScoreFn score = [&](const float* cand, int rows, float* scores) {
+      const auto q = critic.forward_grouped(states.data(), rows / c.rows_per_group, 17, cand, c.rows_per_group);
+      std::copy(q.begin(), q.end(), scores);
+    };
+    std::vector<float> expected(static_cast<std::size_t>(c.groups) * 6);
+    Rng r1(40);
+    reference.maximize(c.groups, r1, score, expected.data());
+    for (int threads : {1, 2, 3}) {
+      Cem cem(6, config);
+      cem.set_threads(threads);
+      std::vector<float> out(expected.size(), std::nanf(""));
+      Rng r2(40);
+      cem.maximize_critic(c.groups, r2, critic, states.data(), out.data());
+      EXPECT_EQ(out, expected) << threads << " threads";
+      EXPECT_EQ(r2.next_u64(), r1.peek_u64(0)) << "the same draws taken";
+    }
+    // a critic whose every score is NaN: NaN counts as -inf in both, ties to the first
+    critic.params().back() = std::nanf("");  // the output bias
+    Rng r3(41), r4(41);
+    reference.maximize(c.groups, r3, score, expected.data());
+    Cem cem(6, config);
+    cem.set_threads(2);
+    std::vector<float> out(expected.size());
+    cem.maximize_critic(c.groups, r4, critic, states.data(), out.data());
+    ASSERT_FALSE(std::isnan(expected[0]));
+    EXPECT_EQ(out, expected) << "NaN scores";
+  }
+}
+
+TEST(Cem, MaximizeCriticRejectsANetworkThatIsNotACritic) {
+  Cem cem(6, CemConfig{});
+  Rng rng(1);
+  std::vector<float> states(17), out(6);
+  Mlp two_outputs({23, 16, 2}, Activation::relu), too_narrow({4, 16, 1}, Activation::relu);
+  two_outputs.init(rng);
+  too_narrow.init(rng);
+  for (Mlp* net : {&two_outputs, &too_narrow}) {
+    try {
+      cem.maximize_critic(1, rng, *net, states.data(), out.data());
+      ADD_FAILURE() << "no error";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("expected a critic"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Mlp, AdamFitsSine) {
   constexpr int kPoints = 128;
   std::vector<float> x(kPoints), target(kPoints);
@@ -464,6 +590,7 @@ TEST(NoAllocation, WarmLayersOptimisersCemAndStatsAllocateNothing) {
     adam.step(critic.params(), critic.grads());
     rms.step(critic.params(), critic.grads());
     cem.maximize(rows, rng, score, actions.data());
+    cem.maximize_critic(rows, rng, critic, states.data(), actions.data());
     critic.forward_grouped(states.data(), 1, kState, actions.data(), rows);
     stats.update(x.data(), static_cast<std::size_t>(rows));
   };
@@ -487,11 +614,19 @@ TEST(NoAllocation, WarmGroupedForwardAllocatesNothingWhicheverThreadTakesWhichCh
   Rng rng(6);
   critic.init(rng);
   const std::vector<float> states = random_vector(64 * 17, rng), actions = random_vector(64 * 32 * 6, rng);
+  // and CEM over the critic, whose threads take its parts: acting on one state (two
+  // slices) and 16 states (two chunks)
+  Cem acting(6, CemConfig{64, 6, 2, 1.0f}), targets(6, CemConfig{32, 4, 2, 1.0f});
+  std::vector<float> best(64 * 6);
   for (int threads : {2, 3}) {
     critic.set_threads(threads);
+    acting.set_threads(threads);
+    targets.set_threads(threads);
     auto work = [&] {
       critic.forward_grouped(states.data(), 10, 17, actions.data(), 100);
       critic.forward_grouped(states.data(), 64, 17, actions.data(), 32);
+      acting.maximize_critic(1, rng, critic, states.data(), best.data());
+      targets.maximize_critic(16, rng, critic, states.data(), best.data());
     };
     work();
     g_allocs = 0;

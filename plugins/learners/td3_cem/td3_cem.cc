@@ -142,14 +142,6 @@ Td3Cem::Td3Cem(const Config& config, const LearnerContext& ctx) : config_(config
   td_cem_rng_ = ctx.rng.derive("td_cem");
   noise_rng_ = ctx.rng.derive("noise");
 
-  // the CEM objective: Q of each candidate at its group's state, the state part of the
-  // first layer done once per state (forward_grouped also keeps its chunks cache-sized);
-  // it captures only `this`, so std::function keeps it inline and calling never allocates
-  score_fn_ = [this](const float* candidates, int rows, float* scores) {
-    const int per_group = config_.cem_samples;
-    const auto q = score_net_->forward_grouped(score_obs_, rows / per_group, obs_dim_, candidates, per_group);
-    std::copy(q.begin(), q.begin() + rows, scores);
-  };
   act_norm_.resize(act_dim_);
 }
 
@@ -180,14 +172,14 @@ void Td3Cem::act(std::span<const float> obs, ActMode mode, std::span<float> acti
     const auto a = actor_.forward(obs.data(), 1);
     std::copy(a.begin(), a.begin() + act_dim_, act_norm_.begin());
   } else {
-    score_net_ = &critics_[0];
-    score_obs_ = obs.data();
     // CEM's samples come from a stream keyed by the observation itself: the greedy policy
     // is a pure function of the networks and the observation, so evaluation episodes
     // (or any other act() call) never shift the numbers of training
     const std::string_view bytes(reinterpret_cast<const char*>(obs.data()), obs.size_bytes());
     Rng per_obs = act_cem_rng_.derive(hash_name(bytes));
-    cem_.maximize(1, per_obs, score_fn_, act_norm_.data());
+    // the CEM objective: Q1 of each candidate at the state, the state part of Q1's first
+    // layer done once
+    cem_.maximize_critic(1, per_obs, critics_[0], obs.data(), act_norm_.data());
   }
   to_env_units(act_norm_.data(), action.data());
 }
@@ -235,9 +227,7 @@ void Td3Cem::next_actions(const float* next_obs, int rows, Rng& cem_rng, float* 
     std::copy(a.begin(), a.begin() + static_cast<std::ptrdiff_t>(rows) * act_dim_, out);
   } else {
     // one CEM problem per batch row, over the target Q1
-    score_net_ = &target_critics_[0];
-    score_obs_ = next_obs;
-    cem_.maximize(rows, cem_rng, score_fn_, out);
+    cem_.maximize_critic(rows, cem_rng, target_critics_[0], next_obs, out);
   }
 }
 

@@ -124,11 +124,6 @@ class Td3Cem final : public Learner {
   std::uint64_t updates_ = 0;
   RunningAverage critic_loss_, q_mean_, actor_loss_;  // between reports
 
-  // what the CEM score function reads: the network and the states of the current call
-  nn::Mlp* score_net_ = nullptr;
-  const float* score_obs_ = nullptr;
-  nn::CemScoreFn score_fn_;
-
   // scratch, sized to the largest batch seen and reused
   std::vector<float> critic_in_;   // rows x (obs + act): [s, a]
   std::vector<float> target_in_;   // rows x (obs + act): [s', a']

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -161,6 +162,12 @@ struct Mlp::Impl {
   std::vector<float> dw_t_;                // backward: a narrow layer's dW^T
   std::vector<ChunkScratch> chunk_scratch_;  // forward_grouped: one per thread
   std::vector<float> infer_out_;             // forward_grouped result
+  // begin_grouped_parts: the parts' first rows (the row count at the end), whether the
+  // call packs its weights, and the workers made ready (0: none, or forward_grouped since)
+  std::vector<int> part_starts_;
+  std::vector<std::ptrdiff_t> part_slices_;
+  bool parts_packed_ = false;
+  int parts_workers_ = 0;
   std::vector<float> gemm_ws_;               // transposed weights for the matrix products
 };
 
@@ -347,32 +354,39 @@ void Mlp::set_threads(int threads) {
   impl_->threads_ = threads;
 }
 
-std::span<const float> Mlp::forward_grouped(const float* group_x, int groups, int group_dim,
-                                            const float* row_x, int rows_per_group) {
-  if (impl_->sizes_.empty()) throw std::logic_error("Mlp::forward_grouped: the network has no layers");
-  const int in = impl_->sizes_[0];
-  if (groups < 0 || rows_per_group < 0 || group_dim < 0 || group_dim > in)
-    throw std::invalid_argument(
-        "Mlp::forward_grouped: expected 0 <= group_dim <= " + std::to_string(in) +
-        " and non-negative counts, got group_dim " + std::to_string(group_dim));
-  const int layers = static_cast<int>(impl_->sizes_.size()) - 1;
-  const int row_dim = in - group_dim;
-  const Index rows = static_cast<Index>(groups) * rows_per_group;
-  grow(impl_->infer_out_, static_cast<std::size_t>(rows) * impl_->sizes_.back());
-  if (rows == 0) return {impl_->infer_out_.data(), 0};
+namespace {
 
-  // The rows go through the network a chunk at a time, the chunks shared among the
-  // threads (or, with one chunk, its slices and products are). With
-  // several chunks each thread packs every layer's weights once for all of its chunks (layer
-  // 0's row part, then W1, W2, ...), in its own copy: no serial packing, and no thread reads
-  // panels from another core's cache. One chunk (CEM acting on one state) reads them in
-  // place: packing would cost more than it saves there.
-  const Index chunk = std::min<Index>(rows, kGroupedChunk);
-  const int chunks = static_cast<int>((rows + chunk - 1) / chunk);
-  const bool packed = chunks > 1;
-  const int workers = std::min(impl_->threads_, chunks);
+// forward_grouped's checks of its arguments, for `caller`'s message
+void check_grouped(const std::vector<int>& sizes, const char* caller, int groups, int group_dim, int rows_per_group) {
+  if (sizes.empty()) throw std::logic_error(std::string(caller) + ": the network has no layers");
+  const int in = sizes[0];
+  if (groups < 0 || rows_per_group < 0 || group_dim < 0 || group_dim > in)
+    throw std::invalid_argument(std::string(caller) + ": expected 0 <= group_dim <= " + std::to_string(in) +
+                                " and non-negative counts, got group_dim " + std::to_string(group_dim));
+}
+
+// forward_chunk's slices of its rows [first, first + n), as offsets from first with n at
+// the end: at most a panel of candidates each, and where a group is as wide as a panel
+// (per_group), never two groups' candidates
+void slice_starts(Index first, Index n, Index rows_per_group, bool per_group, std::vector<std::ptrdiff_t>& starts) {
+  starts.clear();
+  for (Index c0 = 0; c0 < n;) {
+    starts.push_back(c0);
+    const Index group_end = (first + c0) / rows_per_group * rows_per_group + rows_per_group - first;
+    c0 = std::min({n, c0 + kSliceColumns, per_group ? group_end : n});
+  }
+  starts.push_back(n);
+}
+
+}  // namespace
+
+Index Mlp::size_grouped_scratch(int workers, int groups, int group_dim, int rows_per_group, int gemm_threads) {
+  const int layers = static_cast<int>(impl_->sizes_.size()) - 1;
+  const int row_dim = impl_->sizes_[0] - group_dim;
+  const Index rows = static_cast<Index>(groups) * rows_per_group;
+  const Index chunk = std::min<Index>(rows, kGroupedChunk);  // rows > 0
+  const bool packed = rows > chunk;
   if (impl_->chunk_scratch_.size() < static_cast<std::size_t>(workers)) impl_->chunk_scratch_.resize(static_cast<std::size_t>(workers));
-  const int gemm_threads = workers == 1 ? impl_->threads_ : 1;
   // Every thread's scratch grows to this call's largest chunk before any runs: which thread
   // takes which chunk changes from call to call, and a warm call must not allocate
   const Index h = impl_->sizes_[1], widest = *std::max_element(impl_->sizes_.begin() + 1, impl_->sizes_.end());
@@ -393,28 +407,95 @@ std::span<const float> Mlp::forward_grouped(const float* group_x, int groups, in
     for (int l = 0; l < layers && packed; ++l)
       grow(s.panels[static_cast<std::size_t>(l)], detail::prepared_a_floats(impl_->sizes_[l + 1], l == 0 ? row_dim : impl_->sizes_[l]));
   }
+  return chunk;
+}
+
+void Mlp::prepare_chunk_weights(ChunkScratch& s, int group_dim, bool packed) {
+  if (s.prepared) return;
+  // W0's group part transposed for the groups' shared part, and the packed panels
+  const int layers = static_cast<int>(impl_->sizes_.size()) - 1;
+  const Index in = impl_->sizes_[0], row_dim = in - group_dim;
+  detail::prepare_b(group_dim, impl_->sizes_[1], impl_->params_.data() + impl_->w_offset_[0], in, true, s.gemm_ws);
+  for (int l = 0; l < layers && packed; ++l) {
+    const Index lin = l == 0 ? row_dim : impl_->sizes_[l];
+    const float* w = impl_->params_.data() + impl_->w_offset_[l] + (l == 0 ? group_dim : 0);
+    detail::prepare_a(impl_->sizes_[l + 1], lin, w, impl_->sizes_[l], false, s.panels[static_cast<std::size_t>(l)]);
+  }
+  s.prepared = true;
+}
+
+std::span<const float> Mlp::forward_grouped(const float* group_x, int groups, int group_dim,
+                                            const float* row_x, int rows_per_group) {
+  check_grouped(impl_->sizes_, "Mlp::forward_grouped", groups, group_dim, rows_per_group);
+  impl_->parts_workers_ = 0;  // the parts of a begin_grouped_parts are gone with its scratch
+  const Index rows = static_cast<Index>(groups) * rows_per_group;
+  const Index out_dim = impl_->sizes_.back();
+  grow(impl_->infer_out_, static_cast<std::size_t>(rows * out_dim));
+  if (rows == 0) return {impl_->infer_out_.data(), 0};
+
+  // The rows go through the network a chunk at a time, the chunks shared among the
+  // threads (or, with one chunk, its slices and products are). With
+  // several chunks each thread packs every layer's weights once for all of its chunks (layer
+  // 0's row part, then W1, W2, ...), in its own copy: no serial packing, and no thread reads
+  // panels from another core's cache. One chunk (CEM acting on one state) reads them in
+  // place: packing would cost more than it saves there.
+  const Index chunk = std::min<Index>(rows, kGroupedChunk);
+  const int chunks = static_cast<int>((rows + chunk - 1) / chunk);
+  const bool packed = chunks > 1;
+  const int workers = std::min(impl_->threads_, chunks);
+  const int gemm_threads = workers == 1 ? impl_->threads_ : 1;
+  size_grouped_scratch(workers, groups, group_dim, rows_per_group, gemm_threads);
   auto run_chunk = [&](int c, int worker) {
     ChunkScratch& s = impl_->chunk_scratch_[static_cast<std::size_t>(worker)];
-    if (!s.prepared) {
-      // W0's group part transposed for the groups' shared part, and the packed panels
-      detail::prepare_b(group_dim, h, impl_->params_.data() + impl_->w_offset_[0], in, true, s.gemm_ws);
-      for (int l = 0; l < layers && packed; ++l) {
-        const Index lin = l == 0 ? row_dim : impl_->sizes_[l];
-        const float* w = impl_->params_.data() + impl_->w_offset_[l] + (l == 0 ? group_dim : 0);
-        detail::prepare_a(impl_->sizes_[l + 1], lin, w, impl_->sizes_[l], false, s.panels[static_cast<std::size_t>(l)]);
-      }
-      s.prepared = true;
-    }
+    prepare_chunk_weights(s, group_dim, packed);
     const Index first = static_cast<Index>(c) * chunk;
     forward_chunk(s, packed, group_x, group_dim, row_x, rows_per_group, first, std::min(chunk, rows - first),
-                  gemm_threads);
+                  gemm_threads, impl_->infer_out_.data() + first * out_dim);
   };
   detail::parallel_for(workers, chunks, run_chunk);
-  return {impl_->infer_out_.data(), static_cast<std::size_t>(rows) * impl_->sizes_.back()};
+  return {impl_->infer_out_.data(), static_cast<std::size_t>(rows * out_dim)};
+}
+
+std::span<const int> Mlp::begin_grouped_parts(int workers, int groups, int group_dim, int rows_per_group) {
+  check_grouped(impl_->sizes_, "Mlp::begin_grouped_parts", groups, group_dim, rows_per_group);
+  if (workers < 1)
+    throw std::invalid_argument("Mlp::begin_grouped_parts: expected at least 1 worker, got " + std::to_string(workers));
+  const Index rows = static_cast<Index>(groups) * rows_per_group;
+  auto& starts = impl_->part_starts_;
+  starts.assign(1, 0);
+  impl_->parts_workers_ = 0;
+  if (rows == 0) return starts;
+  if (rows > std::numeric_limits<int>::max())
+    throw std::invalid_argument("Mlp::begin_grouped_parts: " + std::to_string(rows) + " rows do not fit an int");
+  const Index chunk = size_grouped_scratch(workers, groups, group_dim, rows_per_group, 1);
+  impl_->parts_packed_ = rows > chunk;
+  if (impl_->parts_packed_) {
+    // forward_grouped's chunks
+    for (Index r = chunk; r < rows; r += chunk) starts.push_back(static_cast<int>(r));
+    starts.push_back(static_cast<int>(rows));
+  } else {
+    // the one chunk's slices, the parts forward_grouped shares among its threads
+    const bool per_group = rows_per_group >= kPanelColumns && group_dim < impl_->sizes_[0];
+    slice_starts(0, rows, rows_per_group, per_group, impl_->part_slices_);
+    starts.assign(impl_->part_slices_.begin(), impl_->part_slices_.end());
+  }
+  impl_->parts_workers_ = workers;
+  return starts;
+}
+
+void Mlp::forward_grouped_part(int worker, const float* group_x, int group_dim, const float* row_x,
+                               int rows_per_group, int first, int n, float* out) {
+  if (worker < 0 || worker >= impl_->parts_workers_)
+    throw std::logic_error("Mlp::forward_grouped_part: worker " + std::to_string(worker) + " of " +
+                           std::to_string(impl_->parts_workers_) + " made ready by begin_grouped_parts");
+  if (n <= 0) return;
+  ChunkScratch& s = impl_->chunk_scratch_[static_cast<std::size_t>(worker)];
+  prepare_chunk_weights(s, group_dim, impl_->parts_packed_);
+  forward_chunk(s, impl_->parts_packed_, group_x, group_dim, row_x, rows_per_group, first, n, 1, out);
 }
 
 void Mlp::forward_chunk(ChunkScratch& s, bool packed, const float* group_x, int group_dim, const float* row_x,
-                        int rows_per_group, Index first, Index n, int gemm_threads) {
+                        int rows_per_group, Index first, Index n, int gemm_threads, float* out_rows) {
   // s's buffers are sized by forward_grouped for its largest chunk
   const int layers = static_cast<int>(impl_->sizes_.size()) - 1;
   const int row_dim = impl_->sizes_[0] - group_dim;
@@ -458,7 +539,6 @@ void Mlp::forward_chunk(ChunkScratch& s, bool packed, const float* group_x, int 
   // chain over them in order (the sums of a product of its own, for up to 256 of them),
   // and those outputs are never stored
   const Index out_dim = impl_->sizes_.back();
-  float* out_rows = impl_->infer_out_.data() + first * out_dim;
   const bool fold = layers >= 3 && out_dim == 1 && (impl_->hidden_ == Activation::relu || impl_->hidden_ == Activation::identity);
   // the sums go to a 64-byte aligned buffer of the thread's own, so threads summing
   // different chunks never write to one cache line (slices of one chunk can, where a group
@@ -479,13 +559,7 @@ void Mlp::forward_chunk(ChunkScratch& s, bool packed, const float* group_x, int 
   // layer-0 product's row bias, so a slice never spans two of them; narrower groups' shared
   // parts are written first and the product added to them (the same sums either way).
   const bool per_group = rows_per_group >= kPanelColumns && row_dim > 0;
-  s.slice_starts.clear();
-  for (Index c0 = 0; c0 < n;) {
-    s.slice_starts.push_back(c0);
-    const Index group_end = (first + c0) / rows_per_group * rows_per_group + rows_per_group - first;
-    c0 = std::min({n, c0 + kSliceColumns, per_group ? group_end : n});
-  }
-  s.slice_starts.push_back(n);
+  slice_starts(first, n, rows_per_group, per_group, s.slice_starts);
   const Index ld0 = layers >= 2 ? kSliceColumns : ld;
   auto run_slice = [&](int i, int worker) {
     const Index c0 = s.slice_starts[static_cast<std::size_t>(i)], c1 = s.slice_starts[static_cast<std::size_t>(i) + 1];

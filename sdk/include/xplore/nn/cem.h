@@ -11,6 +11,8 @@
 
 namespace xplore::nn {
 
+class Mlp;
+
 struct CemConfig {
   int samples = 64;    // candidates per problem and iteration
   int elites = 6;      // best candidates that refit the Gaussian
@@ -39,9 +41,18 @@ class Cem {
   // Writes groups x action_dim best actions into `out`.
   void maximize(int groups, Rng& rng, const CemScoreFn& score, float* out);
 
+  // maximize over a critic, the objective of Q-learning's actions: candidate a of group g
+  // scores critic([group_x[g], a]), the critic taking group_dim + action_dim inputs (the
+  // state part first) to one output; the same bits as maximize with a score function that
+  // calls critic.forward_grouped. Each of this Cem's threads samples and scores whole
+  // parts of the candidates (the critic's own thread count is not used), so the sampling
+  // is shared too and a part goes from its samples to its scores with no hand-over between;
+  // the critic's weights are read once per call.
+  void maximize_critic(int groups, Rng& rng, Mlp& critic, const float* group_x, float* out);
+
   // Threads that share the sampling, sorting and refits of a call (1, the default: the
-  // caller alone); results are the same at any thread count. The scoring function
-  // brings its own threads.
+  // caller alone), and with maximize_critic the scoring too; results are the same at any
+  // thread count. maximize's scoring function brings its own threads.
   void set_threads(int threads);
 
   int action_dim() const;

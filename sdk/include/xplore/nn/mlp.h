@@ -74,6 +74,21 @@ class Mlp {
   std::span<const float> forward_grouped(const float* group_x, int groups, int group_dim,
                                          const float* row_x, int rows_per_group);
 
+  // forward_grouped in parts that the caller runs on threads of its own (Cem's
+  // maximize_critic: each thread samples, scores and ranks its own candidates, with no
+  // hand-over between). begin_grouped_parts, from one thread before a call's parts, makes
+  // scratch ready for `workers` threads and returns the parts' first rows with the call's
+  // row count at the end: forward_grouped's chunks, or with one chunk its slices, which it
+  // computes independently of each other. forward_grouped_part then computes part
+  // [first, first + n) into out (n x output_dim) on the calling thread, with `worker`'s
+  // scratch (0 <= worker < workers, one thread each at a time) and forward_grouped's
+  // arguments: the values are forward_grouped's, bit for bit. A worker reads the weights
+  // once, at its first part after begin_grouped_parts, for all its parts until the next
+  // begin_grouped_parts or forward_grouped (so change the weights, begin again).
+  std::span<const int> begin_grouped_parts(int workers, int groups, int group_dim, int rows_per_group);
+  void forward_grouped_part(int worker, const float* group_x, int group_dim, const float* row_x, int rows_per_group,
+                            int first, int n, float* out);
+
   // this = src (same shape).
   void copy_from(const Mlp& src);
   // this = (1 - tau) this + tau src (same shape).
@@ -95,9 +110,15 @@ class Mlp {
   std::ptrdiff_t values_ld(int l) const;
   // grads of layer l's weights += delta^T a (a: the layer's input, the last forward's rows)
   void add_weight_gradient(int l, const float* a);
-  // one chunk of forward_grouped's rows; `packed`: s.panels hold this call's weights
+  // forward_grouped's scratch sized for `workers` threads (rows > 0), each to prepare its
+  // weights again; returns the chunk size
+  std::ptrdiff_t size_grouped_scratch(int workers, int groups, int group_dim, int rows_per_group, int gemm_threads);
+  // the call's weights made ready in s, once per call and thread
+  void prepare_chunk_weights(ChunkScratch& s, int group_dim, bool packed);
+  // one chunk of forward_grouped's rows into out (n x output_dim); `packed`: s.panels hold
+  // this call's weights
   void forward_chunk(ChunkScratch& s, bool packed, const float* group_x, int group_dim, const float* row_x,
-                     int rows_per_group, std::ptrdiff_t first, std::ptrdiff_t n, int gemm_threads);
+                     int rows_per_group, std::ptrdiff_t first, std::ptrdiff_t n, int gemm_threads, float* out);
 
   Pimpl<Impl> impl_;
 };
