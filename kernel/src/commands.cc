@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -400,7 +401,11 @@ int cmd_report(const ResultArgs& a) {
     o.smooth = a.smooth;
     const auto runs = read_runs(a.runs);
     const auto report = write_report(runs, o);
-    std::printf("%zu runs -> %s\n", runs.size(), report.c_str());
+    const auto finished = std::count_if(runs.begin(), runs.end(), [](const RunRecord& r) { return r.finished(); });
+    std::printf("%zu runs -> %s", static_cast<std::size_t>(finished), report.c_str());
+    if (static_cast<std::size_t>(finished) < runs.size())
+      std::printf(" (%zu not at their trainer.total_steps yet, left out)", runs.size() - static_cast<std::size_t>(finished));
+    std::printf("\n");
     return 0;
   });
 }

@@ -269,8 +269,19 @@ bool figure(const std::vector<RunRecord>& runs, const ReportOptions& o, const st
 
 }  // namespace
 
-fs::path write_report(const std::vector<RunRecord>& runs, const ReportOptions& o) {
-  if (runs.empty()) throw std::runtime_error("no runs to report");
+fs::path write_report(const std::vector<RunRecord>& given, const ReportOptions& o) {
+  if (given.empty()) throw std::runtime_error("no runs to report");
+  // only runs that reached their budget: a run still going (or stopped) would pull its
+  // method's final return and spread towards an earlier point of training
+  std::vector<RunRecord> runs;
+  std::vector<const RunRecord*> unfinished;
+  for (const RunRecord& r : given)
+    if (r.finished()) runs.push_back(r);
+    else unfinished.push_back(&r);
+  if (runs.empty())
+    throw std::runtime_error("none of the " + std::to_string(given.size()) +
+                             " run folders has reached its trainer.total_steps yet (" + given.front().dir.string() +
+                             ", ...): nothing to report");
   fs::create_directories(o.out);
   const auto all = with_policies(runs);
   const Groups groups = group_by_task_and_method(all);
@@ -282,6 +293,16 @@ fs::path write_report(const std::vector<RunRecord>& runs, const ReportOptions& o
   md << "# " << folder.filename().string() << ": results\n\n";
   md << "Made by `xplore report` from " << runs.size()
      << " run folders; run it again on the same folders to make this page again. ";
+  if (!unfinished.empty()) {
+    md << "Left out, not at their `trainer.total_steps` yet:";
+    for (const RunRecord* r : unfinished) {
+      const std::vector<double> steps = r->has_column("step") ? r->column("step") : std::vector<double>{};
+      md << " " << fs::absolute(r->dir).lexically_normal().lexically_relative(fs::absolute(o.out).lexically_normal()).string() << " (step "
+         << (steps.empty() ? std::string("none") : fixed(steps.back(), 0)) << " of " << r->total_steps << ")"
+         << (r == unfinished.back() ? "." : ",");
+    }
+    md << " ";
+  }
   md << "Policies an explorer evaluates besides the learner's are their own rows, as `method (policy)` "
         "(QXplore's `qx`: Qx's greedy policy).\n\n";
 

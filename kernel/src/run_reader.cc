@@ -27,6 +27,12 @@ std::vector<double> RunRecord::column(const std::string& name) const {
   return out;
 }
 
+bool RunRecord::finished() const {
+  if (rows.empty() || !has_column("step")) return false;
+  const double last = column("step").back();
+  return total_steps > 0 && last >= static_cast<double>(total_steps);
+}
+
 RunRecord read_run(const fs::path& dir) {
   RunRecord r;
   r.dir = dir;
@@ -42,6 +48,7 @@ RunRecord read_run(const fs::path& dir) {
   r.method = t["explorer"]["id"].value_or(std::string("?"));
   r.name = t["run"]["name"].value_or(std::string("?"));
   r.seed = t["run"]["seed"].value_or(std::int64_t{0});
+  r.total_steps = t["trainer"]["total_steps"].value_or(std::int64_t{0});
 
   std::ifstream csv(dir / "metrics.csv");
   if (!csv) throw std::runtime_error(dir.string() + " has no metrics.csv");

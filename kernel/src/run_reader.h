@@ -15,9 +15,13 @@ struct RunRecord {
   std::string method;  // the explorer id (with the run name when runs differ by more)
   std::string name;    // run.name
   std::int64_t seed = 0;
+  std::int64_t total_steps = 0;  // trainer.total_steps (0 where the manifest has none)
   std::vector<std::string> columns;
   std::vector<std::vector<double>> rows;  // NaN where a cell is empty
 
+  // Whether the run reached its budget: its last metrics row is at trainer.total_steps (a
+  // run still going, or stopped and not resumed, has not).
+  bool finished() const;
   // Whether metrics.csv has this column.
   bool has_column(const std::string& name) const;
   // The column's values, NaN where missing; throws naming the run when there is no such column.

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // `xplore report` end to end: real runs of two methods (one with a second policy) over
 // two seeds, reported; the numbers in REPORT.md are checked against the runs' own
-// metrics.csv, and the hand-written notes.md is carried into it.
+// metrics.csv, a run stopped part-way is left out and named, and the hand-written
+// notes.md is carried into it.
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -53,13 +54,35 @@ TEST_F(CliRun, report_gives_the_runs_numbers_settings_provenance_and_notes) {
                   .exit_code,
               0);
   }
+  // a third seed stopped part-way: its metrics.csv ends after the first row, as a killed
+  // run's does (rows are appended as they come)
+  ASSERT_EQ(run("run " + data("tiny.toml") + common + " --set run.name=eps --set run.seed=3").exit_code, 0);
+  const fs::path cut = runs / "eps" / "seed3" / "metrics.csv";
+  std::string first_rows;
+  {
+    std::istringstream in(read(cut));
+    std::string header, row;
+    std::getline(in, header);
+    std::getline(in, row);
+    first_rows = header + "\n" + row + "\n";
+    ASSERT_NE(row.substr(0, row.find(',')), "600") << "the first row is not the last";
+  }
+  { std::ofstream(cut) << first_rows; }
+  const std::string cut_step = first_rows.substr(first_rows.find('\n') + 1, first_rows.find(',', first_rows.find('\n')) - first_rows.find('\n') - 1);
+
   const fs::path report_dir = out / "study";
   fs::create_directories(report_dir);
   { std::ofstream(report_dir / "notes.md") << "## Against the paper\n\nhand-written reading of the numbers\n"; }
 
   const auto r = run("report " + runs.string() + " -o " + report_dir.string() + " --milestones -1e9,1e9");
   ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("4 runs -> "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("(1 not at their trainer.total_steps yet, left out)"), std::string::npos) << r.output;
   const std::string md = read(report_dir / "REPORT.md");
+  // the stopped run is named and left out of every number: the rows below count 2 seeds
+  EXPECT_NE(md.find("Left out, not at their `trainer.total_steps` yet: ../runs/eps/seed3 (step " + cut_step + " of 600)."),
+            std::string::npos)
+      << md.substr(0, 600);
   EXPECT_EQ(md.rfind("# study: results\n", 0), 0u) << md.substr(0, 80);
   EXPECT_EQ(read(report_dir / "figure.png").substr(1, 3), "PNG");
   EXPECT_NE(read(report_dir / "figure.csv").find("qxplore-v1 (qx)"), std::string::npos);
@@ -114,6 +137,10 @@ TEST_F(CliRun, report_gives_the_runs_numbers_settings_provenance_and_notes) {
   const auto none = run("report " + report_dir.string() + " -o " + (out / "x").string());
   EXPECT_EQ(none.exit_code, 1);
   EXPECT_NE(none.output.find("no run folders"), std::string::npos) << none.output;
+  const auto unfinished = run("report " + (runs / "eps" / "seed3").string() + " -o " + (out / "x").string());
+  EXPECT_EQ(unfinished.exit_code, 1);
+  EXPECT_NE(unfinished.output.find("none of the 1 run folders has reached its trainer.total_steps yet"), std::string::npos)
+      << unfinished.output;
   const auto bad = run("report " + runs.string() + " -o " + (out / "x").string() + " --milestones 50,abc");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.output.find("xplore report: --milestones: expects a finite number, got 'abc'"), std::string::npos) << bad.output;
