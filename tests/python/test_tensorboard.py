@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: MIT
 """TensorBoard's own reader (EventAccumulator) reads a run's event files and finds what
-metrics.csv holds: every column with a value, at its step, to float32."""
+metrics.csv holds: every column with a value, at its step, to float32 (within one float32
+step, as metrics.csv rounds to 9 digits)."""
 from pathlib import Path
 
 import numpy as np
@@ -31,6 +32,9 @@ def test_event_files_hold_the_metrics(tmp_path):
         found = {e.step: e.value for e in events.Scalars(column)}
         assert found.keys() == expected.keys(), column
         for step, value in expected.items():
-            assert found[step] == np.float32(value), f"{column} at step {step}"
+            # the event file holds float32(x), metrics.csv x to 9 significant digits, and
+            # float32 of those digits can be x's float32 neighbour (a wall-clock rate once
+            # was: 21285.4541 in the CSV, 21285.455078 in the event file): one float32 step
+            assert abs(found[step] - np.float32(value)) <= abs(np.spacing(np.float32(value))), f"{column} at step {step}"
         checked += 1
     assert checked >= 20  # the trainer's, the learner's and QXplore's columns
