@@ -308,15 +308,23 @@ const std::vector<GroupedCase>& grouped_cases() {
       {{23, 32, 40, 24, 1}, Activation::relu, 1, 90},  {{23, 48, 48, 1}, Activation::relu, 2, 35}};
   return cases;
 }
+std::string trace_of(const GroupedCase& c) {
+  return std::to_string(c.groups) + " groups of " + std::to_string(c.rows_per_group);
+}
+// the case's network, initialised from rng
+Mlp network_of(const GroupedCase& c, Rng& rng) {
+  Mlp net(c.sizes, c.hidden);
+  net.init(rng);
+  return net;
+}
 
 // begin_grouped_parts' parts, computed one at a time by forward_grouped_part in any order
 // and by any worker, give forward_grouped's values bit for bit
 TEST(Mlp, GroupedPartsGiveForwardGroupedBits) {
   for (const GroupedCase& c : grouped_cases()) {
-    SCOPED_TRACE(std::to_string(c.groups) + " groups of " + std::to_string(c.rows_per_group));
-    Mlp net(c.sizes, c.hidden);
+    SCOPED_TRACE(trace_of(c));
     Rng rng(31);
-    net.init(rng);
+    Mlp net = network_of(c, rng);
     const int rows = c.groups * c.rows_per_group;
     const std::vector<float> gx = random_vector(static_cast<std::size_t>(c.groups) * 17, rng);
     const std::vector<float> rx = random_vector(static_cast<std::size_t>(rows) * 6, rng);
@@ -366,10 +374,9 @@ TEST(Mlp, GroupedPartsNeedTheirWorkersMadeReady) {
 // at 1, 2 and 3 threads (the parts' sampling and scoring shared among the Cem's threads)
 TEST(Cem, MaximizeCriticGivesMaximizeOverForwardGroupedBits) {
   for (const GroupedCase& c : grouped_cases()) {
-    SCOPED_TRACE(std::to_string(c.groups) + " groups of " + std::to_string(c.rows_per_group));
-    Mlp critic(c.sizes, c.hidden);
+    SCOPED_TRACE(trace_of(c));
     Rng rng(8);
-    critic.init(rng);
+    Mlp critic = network_of(c, rng);
     const std::vector<float> states = random_vector(static_cast<std::size_t>(c.groups) * 17, rng);
     const CemConfig config{.samples = c.rows_per_group, .elites = std::min(6, c.rows_per_group), .iterations = 3};
     Cem reference(6, config);
