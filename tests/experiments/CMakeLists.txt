@@ -37,7 +37,7 @@ endif()
 # budget, so the committed studies can always be run again
 if(TARGET mujoco AND TARGET minatar)
   foreach(name sparse_half_cheetah sparse_half_cheetah_long local_max_escape local_max_escape_long local_max_escape_3000
-               fetch_push half_cheetah_td3
+               fetch_push fetch_push_long half_cheetah_td3
                minatar)
     set(shrink --set learner.hidden=16)
     if(NOT name STREQUAL "minatar")
