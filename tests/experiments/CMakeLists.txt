@@ -36,7 +36,7 @@ endif()
 # every reference study's sweep file (experiments/reference, issue 16) at the same tiny
 # budget, so the committed studies can always be run again
 if(TARGET mujoco AND TARGET minatar)
-  foreach(name sparse_half_cheetah sparse_half_cheetah_long local_max_escape local_max_escape_long local_max_escape_3000
+  foreach(name sparse_half_cheetah sparse_half_cheetah_long sparse_half_cheetah_ratio local_max_escape local_max_escape_long local_max_escape_3000
                fetch_push fetch_push_long half_cheetah_td3
                minatar)
     set(shrink --set learner.hidden=16)
