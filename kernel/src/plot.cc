@@ -175,6 +175,17 @@ void draw_with_gnuplot(const std::vector<Curve>& curves, const fs::path& out, co
       d << "\n\n";
     }
   }
+  // x in thousands or millions where it runs that far, so the tick labels stay short
+  // (0.5 .. 1.5 with "(millions)" on the axis, not 500000 .. 1.5x10^6, which run together)
+  double x_max = 0;
+  for (const auto& c : curves)
+    for (double v : c.x) x_max = std::max(x_max, std::abs(v));
+  struct XUnit {
+    double divisor;
+    const char* label;
+  };
+  const XUnit x_unit = x_max >= 1e6 ? XUnit{1e6, " (millions)"} : x_max >= 1e4 ? XUnit{1e3, " (thousands)"} : XUnit{1, ""};
+  const std::string x = x_unit.divisor == 1 ? "1" : "($1/" + std::to_string(static_cast<long>(x_unit.divisor)) + ")";
   const int cols = static_cast<int>(std::min<std::size_t>(3, tasks.size()));
   const int rows = static_cast<int>((tasks.size() + cols - 1) / cols);
   const char* palette[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf"};
@@ -183,8 +194,9 @@ void draw_with_gnuplot(const std::vector<Curve>& curves, const fs::path& out, co
     s << (svg ? "set terminal svg size " : "set terminal pngcairo size ") << 520 * cols << "," << 380 * rows
       << (svg ? " dynamic\n" : " enhanced font 'sans,10'\n");
     s << "set output '" << figure << "'\n";
-    s << "set grid\nset key bottom right\n";
-    s << "set xlabel " << gnuplot_quote(x_label) << " noenhanced\nset ylabel " << gnuplot_quote(y_label)
+    // the key under each panel, where no curve runs
+    s << "set grid\nset key below horizontal\n";
+    s << "set xlabel " << gnuplot_quote(x_label + x_unit.label) << " noenhanced\nset ylabel " << gnuplot_quote(y_label)
       << " noenhanced\n";
     s << "set style fill transparent solid 0.2 noborder\n";
     s << "set multiplot layout " << rows << "," << cols << "\n";
@@ -197,8 +209,8 @@ void draw_with_gnuplot(const std::vector<Curve>& curves, const fs::path& out, co
         const char* colour = palette[m % 8];
         if (!first) s << ", \\\n     ";
         first = false;
-        s << "'curves.dat' index " << it->second << " using 1:2:3 with filledcurves lc rgb '" << colour
-          << "' notitle, '' index " << it->second << " using 1:4 with lines lw 2 lc rgb '" << colour << "' title "
+        s << "'curves.dat' index " << it->second << " using " << x << ":2:3 with filledcurves lc rgb '" << colour
+          << "' notitle, '' index " << it->second << " using " << x << ":4 with lines lw 2 lc rgb '" << colour << "' title "
           << gnuplot_quote(methods[m]) << " noenhanced";
       }
       s << "\n";
