@@ -168,6 +168,7 @@ int reporting_errors(Body&& body) {
 std::vector<RunRecord> read_runs(const std::vector<std::string>& paths) {
   std::vector<RunRecord> runs;
   for (const auto& dir : find_runs(paths)) runs.push_back(read_run(dir));
+  label_variants(runs);
   return runs;
 }
 

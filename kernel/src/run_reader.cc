@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -87,6 +88,13 @@ std::vector<fs::path> find_runs(const std::vector<std::string>& args) {
   out.erase(std::unique(out.begin(), out.end()), out.end());
   if (out.empty()) throw std::runtime_error("no run folders (with a metrics.csv) found");
   return out;
+}
+
+void label_variants(std::vector<RunRecord>& runs) {
+  std::map<std::pair<std::string, std::string>, std::set<std::string>> names;
+  for (const auto& r : runs) names[{r.task, r.method}].insert(r.name);
+  for (auto& r : runs)
+    if (names[{r.task, r.method}].size() > 1) r.method += " [" + r.name + "]";
 }
 
 RunGroups group_by_task_and_method(const std::vector<RunRecord>& runs) {

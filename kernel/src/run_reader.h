@@ -12,7 +12,7 @@ namespace xplore::kernel {
 struct RunRecord {
   std::filesystem::path dir;
   std::string task;    // the env id
-  std::string method;  // the explorer id (with the run name when runs differ by more)
+  std::string method;  // the explorer id (label_variants adds the run name where needed)
   std::string name;    // run.name
   std::int64_t seed = 0;
   std::int64_t total_steps = 0;  // trainer.total_steps (0 where the manifest has none)
@@ -31,6 +31,11 @@ struct RunRecord {
 // Reads manifest.resolved.toml and metrics.csv of a run folder; throws std::runtime_error
 // naming the folder and what is missing.
 RunRecord read_run(const std::filesystem::path& dir);
+
+// Where runs of one task and explorer come from more than one run.name (variants of a
+// sweep: an ablation, another R_Q), each one's method becomes "EXPLORER [RUN_NAME]", so
+// they are curves and rows of their own, not seeds of one.
+void label_variants(std::vector<RunRecord>& runs);
 
 // Runs grouped by (task, method), each group sorted by seed: a curve, a table row.
 using RunGroups = std::map<std::pair<std::string, std::string>, std::vector<const RunRecord*>>;

@@ -144,6 +144,20 @@ TEST_F(CliRun, report_gives_the_runs_numbers_settings_provenance_and_notes) {
   const auto bad = run("report " + runs.string() + " -o " + (out / "x").string() + " --milestones 50,abc");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.output.find("xplore report: --milestones: expects a finite number, got 'abc'"), std::string::npos) << bad.output;
+
+  // two variants of one explorer (run names of their own, as a sweep's variants have) are
+  // two methods, not seeds of one; an explorer with one run name keeps its plain id
+  ASSERT_EQ(run("run " + data("tiny.toml") + common + " --set run.name=qx_half --set 'explorer={ id = \"qxplore-v1\", ratio_q = 0.5 }'" +
+                " --set trainer.total_steps=300 --set trainer.eval_every=100 --set run.seed=1")
+                .exit_code,
+            0);
+  const auto variants = run("report " + runs.string() + " -o " + (out / "variants").string());
+  ASSERT_EQ(variants.exit_code, 0) << variants.output;
+  const std::string vmd = read(out / "variants" / "REPORT.md");
+  EXPECT_NE(vmd.find("| classic/Pendulum-v1 | qxplore-v1 [qx] | 2 | 600 |"), std::string::npos) << vmd;
+  EXPECT_NE(vmd.find("| classic/Pendulum-v1 | qxplore-v1 [qx_half] | 1 | 600 |"), std::string::npos) << vmd;
+  EXPECT_NE(vmd.find("| classic/Pendulum-v1 | qxplore-v1 [qx_half] (qx) | 1 |"), std::string::npos) << vmd;
+  EXPECT_NE(vmd.find("| classic/Pendulum-v1 | epsilon_greedy-v1 | 2 |"), std::string::npos) << vmd;
 }
 
 }  // namespace
