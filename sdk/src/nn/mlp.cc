@@ -165,7 +165,6 @@ struct Mlp::Impl {
   // begin_grouped_parts: the parts' first rows (the row count at the end), whether the
   // call packs its weights, and the workers made ready (0: none, or forward_grouped since)
   std::vector<int> part_starts_;
-  std::vector<std::ptrdiff_t> part_slices_;
   bool parts_packed_ = false;
   int parts_workers_ = 0;
   std::vector<float> gemm_ws_;               // transposed weights for the matrix products
@@ -367,8 +366,10 @@ void check_grouped(const std::vector<int>& sizes, const char* caller, int groups
 
 // forward_chunk's slices of its rows [first, first + n), as offsets from first with n at
 // the end: at most a panel of candidates each, and where a group is as wide as a panel
-// (per_group), never two groups' candidates
-void slice_starts(Index first, Index n, Index rows_per_group, bool per_group, std::vector<std::ptrdiff_t>& starts) {
+// and has a row part, never two groups' candidates
+template <typename T>
+void slice_starts(Index first, Index n, Index rows_per_group, Index row_dim, std::vector<T>& starts) {
+  const bool per_group = rows_per_group >= kPanelColumns && row_dim > 0;
   starts.clear();
   for (Index c0 = 0; c0 < n;) {
     starts.push_back(c0);
@@ -475,9 +476,7 @@ std::span<const int> Mlp::begin_grouped_parts(int workers, int groups, int group
     starts.push_back(static_cast<int>(rows));
   } else {
     // the one chunk's slices, the parts forward_grouped shares among its threads
-    const bool per_group = rows_per_group >= kPanelColumns && group_dim < impl_->sizes_[0];
-    slice_starts(0, rows, rows_per_group, per_group, impl_->part_slices_);
-    starts.assign(impl_->part_slices_.begin(), impl_->part_slices_.end());
+    slice_starts(0, rows, rows_per_group, impl_->sizes_[0] - group_dim, starts);
   }
   impl_->parts_workers_ = workers;
   return starts;
@@ -496,7 +495,7 @@ void Mlp::forward_grouped_part(int worker, const float* group_x, int group_dim, 
 
 void Mlp::forward_chunk(ChunkScratch& s, bool packed, const float* group_x, int group_dim, const float* row_x,
                         int rows_per_group, Index first, Index n, int gemm_threads, float* out_rows) {
-  // s's buffers are sized by forward_grouped for its largest chunk
+  // s's buffers are sized (size_grouped_scratch) for the call's largest chunk
   const int layers = static_cast<int>(impl_->sizes_.size()) - 1;
   const int row_dim = impl_->sizes_[0] - group_dim;
   const Index h = impl_->sizes_[1];
@@ -558,8 +557,8 @@ void Mlp::forward_chunk(ChunkScratch& s, bool packed, const float* group_x, int 
   // buffer and back. A group as wide as a 32-column panel gets its shared part as its own
   // layer-0 product's row bias, so a slice never spans two of them; narrower groups' shared
   // parts are written first and the product added to them (the same sums either way).
-  const bool per_group = rows_per_group >= kPanelColumns && row_dim > 0;
-  slice_starts(first, n, rows_per_group, per_group, s.slice_starts);
+  const bool per_group = rows_per_group >= kPanelColumns && row_dim > 0;  // slice_starts' rule
+  slice_starts(first, n, rows_per_group, row_dim, s.slice_starts);
   const Index ld0 = layers >= 2 ? kSliceColumns : ld;
   auto run_slice = [&](int i, int worker) {
     const Index c0 = s.slice_starts[static_cast<std::size_t>(i)], c1 = s.slice_starts[static_cast<std::size_t>(i) + 1];
