@@ -15,7 +15,7 @@ flags=$(grep -m1 '^flags' /proc/cpuinfo)
 isas=(baseline)
 [[ $flags == *" avx2 "* && $flags == *" fma "* ]] && isas+=(avx2)
 [[ $flags == *" avx512f "* ]] && isas+=(avx512)
-workloads=(BM_Gemm BM_MlpTrainStep BM_CemAct BM_CemTargets BM_CemTargetsSmall BM_Td3CemCriticUpdate BM_QXploreIteration BM_EnvStep)
+workloads=(BM_Gemm BM_PoolHandover BM_MlpTrainStep BM_CemAct BM_CemTargets BM_CemTargetsSmall BM_Td3CemCriticUpdate BM_QXploreIteration BM_EnvStep)
 for isa in "${isas[@]}"; do
   status=0
   out=$(XPLORE_ISA=$isa XPLORE_BENCH_THREADS=1,2,3 "${runner[@]}" "$bench" --benchmark_min_time=0.001 2>&1) || status=$?

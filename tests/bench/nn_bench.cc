@@ -33,6 +33,7 @@
 #include "xplore/nn/cem.h"
 #include "xplore/nn/mlp.h"
 #include "xplore/nn/optim.h"
+#include "xplore/nn/parallel.h"
 #include "xplore/rng.h"
 #include "../../sdk/src/nn/gemm.h"
 
@@ -126,6 +127,25 @@ void BM_Gemm(benchmark::State& state) {
     benchmark::DoNotOptimize(c.data());
   }
   report(state, 2.0 * m * n * k, loop);
+}
+
+// ---- the thread pool's hand-over ---------------------------------------------------------
+
+// One job of `threads` parts that each touch only their own counter (a cache line apart):
+// the time the pool takes to hand a job to its workers and hear back, the fixed cost every
+// parallel product and CEM phase pays (wall time per job; CPU time counts the spinning).
+void BM_PoolHandover(benchmark::State& state) {
+  const int threads = threads_of(state);
+  struct alignas(64) Counter {
+    long n = 0;
+  };
+  std::vector<Counter> counters(static_cast<std::size_t>(threads));
+  auto touch = [&](int part, int) { ++counters[static_cast<std::size_t>(part)].n; };
+  for (auto _ : state) {
+    xplore::nn::parallel_for(threads, threads, touch);
+    benchmark::DoNotOptimize(counters.data());
+  }
+  state.SetItemsProcessed(state.iterations());
 }
 
 // ---- network workloads ------------------------------------------------------------------
@@ -275,6 +295,7 @@ void thread_args(benchmark::internal::Benchmark* b) {
 }
 
 BENCHMARK(BM_Gemm)->ArgNames({"threads", "m"})->ArgsProduct({bench_threads(), {256, 8192}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PoolHandover)->ArgName("threads")->ArgsProduct({bench_threads()})->Unit(benchmark::kNanosecond);
 BENCHMARK(BM_MlpTrainStep)->Apply(thread_args);
 BENCHMARK(BM_CemAct)->Apply(thread_args)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CemTargets)->Apply(thread_args);
