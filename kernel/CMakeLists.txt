@@ -12,6 +12,7 @@ add_library(xplore_kernel STATIC
   src/provenance.cc
   ${CMAKE_CURRENT_BINARY_DIR}/build_info.cc
   src/render.cc
+  src/value_trace.cc
   src/report.cc
   src/run_reader.cc
   src/run_store.cc

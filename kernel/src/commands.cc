@@ -302,8 +302,12 @@ int cmd_sweep_run_one(const SweepArgs& a, std::size_t index) {
 
 // Renders a run's policy; a run folder uses its newest readable checkpoint.
 int cmd_render(const RenderArgs& a) {
+  if (a.options.output.empty() && a.options.values.empty()) {
+    std::fprintf(stderr, "error: nothing to write: give -o OUT.mp4|OUT.gif|OUT.png, --values VALUES.csv, or both\n");
+    return kExitUsage;
+  }
   try {
-    VideoWriter::format_of(a.options.output);
+    if (!a.options.output.empty()) VideoWriter::format_of(a.options.output);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return kExitUsage;
@@ -336,13 +340,24 @@ int cmd_render(const RenderArgs& a) {
   try {
     const RenderOptions& o = a.options;
     const RenderSummary s = render_episodes(*x, checkpoint, o);
-    std::printf("render %s, policy %s%s%s: %d frames of %dx%d -> %s (%.1f KiB)\n", x->manifest.env.id.c_str(),
-                o.policy.c_str(), checkpoint ? " from " : "", checkpoint ? checkpoint->filename().c_str() : "", s.frames,
-                s.width, s.height, o.output.c_str(), static_cast<double>(s.bytes) / 1024);
+    std::printf("render %s, policy %s%s%s", x->manifest.env.id.c_str(), o.policy.c_str(), checkpoint ? " from " : "",
+                checkpoint ? checkpoint->filename().c_str() : "");
+    if (!o.output.empty())
+      std::printf(": %d frames of %dx%d -> %s (%.1f KiB)", s.frames, s.width, s.height, o.output.c_str(),
+                  static_cast<double>(s.bytes) / 1024);
+    if (!o.values.empty()) std::printf("%s values -> %s", o.output.empty() ? ":" : ",", o.values.c_str());
+    std::printf("\n");
     for (std::size_t e = 0; e < s.returns.size(); ++e) {
       std::printf("  episode %zu  return %.1f", e, s.returns[e]);
       if (!std::isnan(s.success[e])) std::printf("  success %.0f", s.success[e]);
       std::printf("\n");
+      if (e < s.values.size()) {
+        const EpisodeValues& v = s.values[e];
+        std::printf("    first step: Q %.4g (its own greedy action %.4g), discounted return %.4g\n", v.q_first,
+                    v.q_greedy_first, v.return_first);
+        std::printf("    mean over the steps: Q %.4g (its own greedy action %.4g), discounted return %.4g\n", v.q_mean,
+                    v.q_greedy_mean, v.return_mean);
+      }
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

@@ -239,7 +239,11 @@ int main(int argc, char** argv) {
       "render", "play a run's evaluation episodes (newest checkpoint of RUN_DIR, the same seeds as its evaluation) "
                 "and draw them offscreen: an H.264 video (needs ffmpeg), a GIF, or a PNG strip");
   render_cmd->add_option("SOURCE", render.source, "a run folder, or a checkpoint in one")->type_name("RUN_DIR|CHECKPOINT")->required();
-  render_cmd->add_option("-o", ro.output, "the file to write")->type_name("OUT.mp4|OUT.gif|OUT.png")->required();
+  render_cmd->add_option("-o", ro.output, "the file to draw the episodes into")->type_name("OUT.mp4|OUT.gif|OUT.png");
+  render_cmd->add_option("--values", ro.values,
+                         "also write, a row a step, the learner's Q of the action played, Q of its own greedy action "
+                         "there and the discounted return that followed (with or without -o)")
+      ->type_name("VALUES.csv");
   render_cmd->add_option("--policy", ro.policy, "learner, an explorer's policy (such as qx), or random")->capture_default_str();
   render_cmd->add_option("--episodes", ro.episodes, "episodes to play")->check(whole_number(1))->capture_default_str();
   render_cmd->add_option("--steps", ro.max_steps, "steps per episode (0: the env's episode length)")

@@ -7,9 +7,11 @@
 #include <fstream>
 #include <functional>
 #include <iterator>
+#include <optional>
 #include <stdexcept>
 
 #include "trainer.h"
+#include "value_trace.h"
 #include "video_writer.h"
 #include "xplore/archive.h"
 
@@ -48,30 +50,62 @@ void restore(Experiment& x, const fs::path& checkpoint) {
   }
 }
 
+// The learner's values along the played steps, into `file` and one summary an episode
+std::vector<EpisodeValues> trace_values(Experiment& x, const PlayedSteps& steps, bool greedy_is_played,
+                                        const fs::path& file) {
+  if (!x.learner_params.has("gamma"))
+    throw std::invalid_argument("--values: learner " + x.manifest.learner.id +
+                                " has no 'gamma' parameter, and the discounted return needs one");
+  const double gamma = x.learner_params.get_real("gamma");
+  const std::vector<double> returns = steps.returns_to_go(gamma);
+  const std::vector<float> q = steps.values_of_actions(*x.learner);
+  const std::vector<float> q_greedy = greedy_is_played ? q : steps.values_of_greedy_actions(*x.learner);
+  steps.write_csv(file, returns, q, q_greedy);
+  std::vector<EpisodeValues> out;
+  for (std::size_t i = 0, first = 0; i < steps.size(); ++i) {
+    if (i == first) out.push_back({q[i], q_greedy[i], returns[i], 0, 0, 0});
+    EpisodeValues& v = out.back();
+    v.q_mean += q[i];
+    v.q_greedy_mean += q_greedy[i];
+    v.return_mean += returns[i];
+    if (i + 1 == steps.size() || steps.episode(i + 1) != steps.episode(i)) {
+      const double n = static_cast<double>(i + 1 - first);
+      v.q_mean /= n;
+      v.q_greedy_mean /= n;
+      v.return_mean /= n;
+      first = i + 1;
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 RenderSummary render_episodes(Experiment& x, const std::optional<fs::path>& checkpoint, const RenderOptions& o) {
   if (o.episodes < 1 || o.every < 1 || o.max_steps < 0)
     throw std::invalid_argument("--episodes and --every must be at least 1, --steps at least 0");
-  VideoWriter video(o.output, o.fps, o.strip_frames);
+  if (o.output.empty() && o.values.empty()) throw std::invalid_argument("nothing to write: give -o, --values or both");
+  std::optional<VideoWriter> video;
+  if (!o.output.empty()) video.emplace(o.output, o.fps, o.strip_frames);
   if (checkpoint) restore(x, *checkpoint);
   Rng random = x.root.derive("render");
   const Policy policy = choose_policy(x, o.policy, random);
   Env& env = *x.eval_env;
   const auto& spec = x.spec;
-  std::vector<float> obs(spec.observation.dim()), action(spec.action.dim());
+  std::vector<float> obs(spec.observation.dim()), next(spec.observation.dim()), action(spec.action.dim());
   const int limit = o.max_steps > 0 ? std::min(o.max_steps, spec.max_episode_steps) : spec.max_episode_steps;
   RenderSummary s;
+  PlayedSteps played(spec.observation.dim(), spec.action.dim());
   Frame frame;
   long position = 0, drawn = -1;  // frames the episodes offer so far, and the last one drawn
   auto draw_at = [&](long at) {
     if (!env.render(o.width, o.height, frame))
       throw std::runtime_error("env " + x.manifest.env.id + " does not render");
-    video.add(frame, at);
+    video->add(frame, at);
     drawn = at;
   };
   auto draw = [&] {
-    if (video.wants(position)) draw_at(position);
+    if (video && video->wants(position)) draw_at(position);
     ++position;
   };
   for (int e = 0; e < o.episodes; ++e) {
@@ -81,7 +115,9 @@ RenderSummary render_episodes(Experiment& x, const std::optional<fs::path>& chec
     float success = std::nanf("");
     for (int t = 0; t < limit; ++t) {
       policy(obs, action);
-      const StepResult r = env.step(action, obs);
+      const StepResult r = env.step(action, next);
+      if (!o.values.empty()) played.add(e, obs, action, r.reward);
+      obs.swap(next);
       ret += r.reward;
       if (!std::isnan(r.is_success)) success = r.is_success;
       if ((t + 1) % o.every == 0) draw();
@@ -90,12 +126,15 @@ RenderSummary render_episodes(Experiment& x, const std::optional<fs::path>& chec
     s.returns.push_back(ret);
     s.success.push_back(success);
   }
-  // a strip ends on the last state, whichever frames it wanted on the way
-  if (drawn != position - 1) draw_at(position - 1);
-  s.frames = video.frames();
-  s.width = frame.width;
-  s.height = frame.height;
-  s.bytes = video.finish();
+  if (video) {
+    // a strip ends on the last state, whichever frames it wanted on the way
+    if (drawn != position - 1) draw_at(position - 1);
+    s.frames = video->frames();
+    s.width = frame.width;
+    s.height = frame.height;
+    s.bytes = video->finish();
+  }
+  if (!o.values.empty()) s.values = trace_values(x, played, o.policy == "learner", o.values);
   return s;
 }
 

@@ -26,8 +26,9 @@ add_test(NAME faults.learner_and_explorer_faults_are_theirs
           ${CMAKE_CURRENT_SOURCE_DIR}/faulty_agents.toml ${CMAKE_CURRENT_BINARY_DIR}/agents)
 set_tests_properties(faults.learner_and_explorer_faults_are_theirs PROPERTIES LABELS faults TIMEOUT 300)
 
-# the conformance suites fail a learner whose update learns nothing and an explorer whose
-# make_batch writes nothing (issue 17, item 6: both passed before), and pass the same
+# the conformance suites fail a learner whose update learns nothing, one whose TD error
+# bootstraps from the next state at terminal transitions, and an explorer whose make_batch
+# writes nothing (issue 17, item 6: the first and last passed before), and pass the same
 # components without the fault
 add_test(NAME selftest.conformance_suites_catch_idle_components
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/conformance_catches.sh $<TARGET_FILE:xplore> ${fault_dir}

@@ -125,7 +125,9 @@ class FaultyLearner : public Learner {
     std::vector<float> next(act_dim_);
     for (std::size_t i = 0; i < b.size(); ++i) {
       policy(b.next_obs(i), next);
-      const float target = b.reward()[i] + kGamma * (1 - b.terminated()[i]) * q(b.next_obs(i), next);
+      // td_error_bootstraps_terminal: the next state's value counted at a terminal transition too
+      const float live = faulty("td_error_bootstraps_terminal") ? 1.0f : 1 - b.terminated()[i];
+      const float target = b.reward()[i] + kGamma * live * q(b.next_obs(i), next);
       out[i] = q(b.obs(i), b.action(i)) - target;
     }
   }
@@ -210,7 +212,7 @@ class FaultyExplorer : public Explorer {
 XPLORE_PLUGIN("faulty_agents", "1.0.0", registry) {
   ParamSchema learner;
   add_fault_params(learner, {"act_throw", "act_nan", "update_throw", "td_error_throw", "td_error_nan", "loss_nan",
-                             "save_throw", "update_noop"});
+                             "save_throw", "update_noop", "td_error_bootstraps_terminal"});
   registry.add_learner("fault/FaultyLearner-v0", "a linear TD learner with one injected fault", learner,
                        [](const Params& p, const LearnerContext& ctx) -> std::unique_ptr<Learner> {
                          hang_if(p);

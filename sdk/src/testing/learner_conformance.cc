@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
-// The Learner conformance suite: valid actions, finite updates, determinism, save/load.
+// The Learner conformance suite: valid actions, finite updates, the TD error's formula,
+// determinism, save/load.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -88,6 +90,29 @@ TEST_P(LearnerConformance, updates_and_td_errors_finite_on_random_batches) {
   Metrics m;
   l->report(m);
   for (const auto& [name, value] : m.values()) EXPECT_TRUE(std::isfinite(value)) << "metric " << name;
+}
+
+// td_error keeps learner.h's formula at terminal transitions, delta = Q(s, a) - r: one
+// more reward lowers delta by exactly that, and the next state is never bootstrapped from
+// (`xplore render --values` reads Q(s, a) this way from any learner)
+TEST_P(LearnerConformance, td_error_at_terminal_transitions_is_q_minus_reward) {
+  auto l = GetParam().make(3);
+  train(*l, batches(50, 5));
+  Batch terminal = random_batch(51);
+  std::fill(terminal.terminated().begin(), terminal.terminated().end(), 1.0f);
+  std::vector<float> delta(terminal.size()), shifted(terminal.size());
+  l->td_error(terminal, delta);
+  Batch other = terminal;
+  Rng rng(52);
+  for (std::size_t i = 0; i < other.size(); ++i) {
+    other.reward()[i] += 1.0f;
+    spec().observation.sample(rng, other.next_obs(i));
+  }
+  l->td_error(other, shifted);
+  for (std::size_t i = 0; i < terminal.size(); ++i)
+    EXPECT_NEAR(delta[i] - shifted[i], 1.0f, 1e-4f * (1.0f + std::abs(delta[i])))
+        << "row " << i << ": at a terminal transition, a reward higher by 1 and another next state moved delta from "
+        << delta[i] << " to " << shifted[i] << " (expected Q(s, a) - r, lower by exactly 1)";
 }
 
 // update learns from its batches: ten updates change the learner's TD errors on a probe

@@ -1,0 +1,69 @@
+// SPDX-License-Identifier: MIT
+// Value estimates along played episodes, from a learner's public interface alone.
+#include "value_trace.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <stdexcept>
+
+namespace xplore::kernel {
+
+void PlayedSteps::add(int episode, std::span<const float> obs, std::span<const float> action, float reward) {
+  if (obs.size() != obs_dim_ || action.size() != act_dim_)
+    throw std::invalid_argument("PlayedSteps::add: expected an observation of " + std::to_string(obs_dim_) +
+                                " and an action of " + std::to_string(act_dim_) + " values");
+  step_.push_back(!episode_.empty() && episode_.back() == episode ? step_.back() + 1 : 0);
+  episode_.push_back(episode);
+  obs_.insert(obs_.end(), obs.begin(), obs.end());
+  action_.insert(action_.end(), action.begin(), action.end());
+  reward_.push_back(reward);
+}
+
+std::vector<float> PlayedSteps::values(Learner& learner, const std::vector<float>& actions) const {
+  const std::size_t n = size();
+  std::vector<float> q(n);
+  if (n == 0) return q;
+  Batch batch(n, obs_dim_, act_dim_);
+  std::copy(obs_.begin(), obs_.end(), batch.obs_data());
+  std::copy(obs_.begin(), obs_.end(), batch.next_obs_data());  // never bootstrapped from
+  std::copy(actions.begin(), actions.end(), batch.action_data());
+  std::fill(batch.reward().begin(), batch.reward().end(), 0.0f);
+  std::fill(batch.terminated().begin(), batch.terminated().end(), 1.0f);
+  learner.td_error(batch, q);
+  return q;
+}
+
+std::vector<float> PlayedSteps::values_of_actions(Learner& learner) const { return values(learner, action_); }
+
+std::vector<float> PlayedSteps::values_of_greedy_actions(Learner& learner) const {
+  std::vector<float> greedy(action_.size());
+  for (std::size_t i = 0; i < size(); ++i)
+    learner.act(std::span<const float>(obs_.data() + i * obs_dim_, obs_dim_), ActMode::greedy,
+                std::span<float>(greedy.data() + i * act_dim_, act_dim_));
+  return values(learner, greedy);
+}
+
+std::vector<double> PlayedSteps::returns_to_go(double gamma) const {
+  std::vector<double> g(size());
+  for (std::size_t i = size(); i-- > 0;) {
+    const bool last = i + 1 == size() || episode_[i + 1] != episode_[i];
+    g[i] = reward_[i] + (last ? 0.0 : gamma * g[i + 1]);
+  }
+  return g;
+}
+
+void PlayedSteps::write_csv(const std::filesystem::path& file, std::span<const double> returns,
+                            std::span<const float> q_played, std::span<const float> q_greedy) const {
+  if (returns.size() != size() || q_played.size() != size() || q_greedy.size() != size())
+    throw std::invalid_argument("PlayedSteps::write_csv: one value per step expected in every column");
+  std::FILE* out = std::fopen(file.c_str(), "w");
+  if (!out) throw std::runtime_error("cannot write " + file.string());
+  std::fprintf(out, "episode,step,reward,return_to_go,q_played,q_greedy\n");
+  for (std::size_t i = 0; i < size(); ++i)
+    std::fprintf(out, "%d,%d,%.9g,%.9g,%.9g,%.9g\n", episode_[i], step_[i], reward_[i], returns[i], q_played[i],
+                 q_greedy[i]);
+  const bool failed = std::ferror(out) != 0;
+  if (std::fclose(out) != 0 || failed) throw std::runtime_error("cannot write " + file.string() + " (disk full?)");
+}
+
+}  // namespace xplore::kernel
