@@ -61,11 +61,16 @@ first_q=$(awk -F, 'NR == 2 { printf "%.4g", $5 }' "$work/values.csv")
 grep -q "first step: Q $first_q (its own greedy action $first_q)" "$work/values.log" || fail "summary does not show the first row's Q $first_q"
 echo "values.csv: 1000 steps, returns to go by gamma $gamma adding up to the evaluation return, Q at the learner's own actions"
 
-# another policy's actions: Q of those beside Q of the learner's own choice at the same states
-"$xplore" render "$run_dir" --values "$work/random.csv" --policy random --steps 50 >/dev/null
+# another policy's actions: Q of those beside Q of the learner's own choice at the same
+# states; two episodes, each its own steps from 0 and its own return to go (none carried
+# over the boundary)
+"$xplore" render "$run_dir" --values "$work/random.csv" --policy random --steps 25 --episodes 2 >/dev/null
 awk -F, 'NR > 1 && $5 != $6 { d++ } END { exit !(NR == 51 && d > 0) }' "$work/random.csv" ||
   fail "random policy: expected 50 rows with Q of the random actions apart from Q of the learner's own"
-echo "values under --policy random: Q of the actions played and of the learner's own action differ"
+awk -F, 'NR == 26 { last0 = ($1 == 0 && $2 == 24 && $4 == $3) } NR == 27 { first1 = ($1 == 1 && $2 == 0) }
+  END { exit !(last0 && first1) }' "$work/random.csv" ||
+  fail "episode boundary: rows 25-26 $(sed -n 26,27p "$work/random.csv" | tr '\n' ' ')"
+echo "values under --policy random: Q of the actions played and of the learner's own action differ; episodes apart"
 
 # refusals: a bad extension and a bad size are usage errors; a policy that does not exist
 # names the ones that do; nothing half-written is left behind
