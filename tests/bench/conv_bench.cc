@@ -8,7 +8,8 @@
 // Each benchmark reports FLOP (per iteration, matrix-product work only: 2 per
 // multiply-add; bias, activations and the im2col copy are not counted), GFLOP/s, and peak:
 // the fraction of this machine's single-core FMA peak, which the program measures first
-// (fma_peak.h; shown in the context line). Rates are per CPU second, as the peak is.
+// (fma_peak.h; shown in the context line). Rates are per CPU second, as the peak is;
+// peak_wall is the same fraction from wall time.
 #include <benchmark/benchmark.h>
 
 #include <vector>
@@ -48,7 +49,7 @@ void BM_MinAtarConv_Forward(benchmark::State& state) {
   conv.init(rng);
   const auto x = random_values(static_cast<std::size_t>(kBatch) * kMinAtarConv.input_dim(), 2);
   conv.reserve(kBatch);
-  const xplore::bench::CpuTimer loop;
+  const xplore::bench::LoopTimer loop;
   for (auto _ : state) {
     const auto y = conv.forward(x.data(), kBatch);
     benchmark::DoNotOptimize(y.data());
@@ -66,7 +67,7 @@ void conv_forward_backward(benchmark::State& state, bool with_input_grad) {
   const auto dy = random_values(static_cast<std::size_t>(kBatch) * kMinAtarConv.output_dim(), 3);
   std::vector<float> dx(x.size());
   conv.reserve(kBatch);
-  const xplore::bench::CpuTimer loop;
+  const xplore::bench::LoopTimer loop;
   for (auto _ : state) {
     conv.forward(x.data(), kBatch);
     conv.zero_grad();
@@ -91,7 +92,7 @@ void BM_MinAtarQNetwork_ForwardBackward(benchmark::State& state) {
   const auto dq = random_values(static_cast<std::size_t>(kBatch) * kActions, 3);
   std::vector<float> dfeatures(static_cast<std::size_t>(kBatch) * kMinAtarConv.output_dim());
   conv.reserve(kBatch);
-  const xplore::bench::CpuTimer loop;
+  const xplore::bench::LoopTimer loop;
   for (auto _ : state) {
     const auto features = conv.forward(x.data(), kBatch);
     dense.forward(features.data(), kBatch);
@@ -118,7 +119,7 @@ void BM_MinAtarQNetwork_Forward(benchmark::State& state) {
   dense.init(rng);
   const auto x = random_values(static_cast<std::size_t>(kBatch) * kMinAtarConv.input_dim(), 2);
   conv.reserve(kBatch);
-  const xplore::bench::CpuTimer loop;
+  const xplore::bench::LoopTimer loop;
   for (auto _ : state) {
     const auto features = conv.forward(x.data(), kBatch);
     const auto q = dense.forward(features.data(), kBatch);

@@ -198,35 +198,41 @@ inline void add_fma_peak_context() {
 }
 
 // CPU time from construction, of this thread (the default) or, with
-// CLOCK_PROCESS_CPUTIME_ID, of every thread of the process: start one right before a
-// benchmark's `for (auto _ : state)` loop and hand it to report_flops after the loop.
-class CpuTimer {
+// CLOCK_PROCESS_CPUTIME_ID, of every thread of the process, and wall time beside it:
+// start one right before a benchmark's `for (auto _ : state)` loop and hand it to
+// report_flops after the loop.
+class LoopTimer {
  public:
-  explicit CpuTimer(clockid_t clock = CLOCK_THREAD_CPUTIME_ID) : clock_(clock), start_(now()) {}
-  double seconds() const { return now() - start_; }
+  explicit LoopTimer(clockid_t clock = CLOCK_THREAD_CPUTIME_ID) : clock_(clock), start_(now(clock)), wall_start_(now(CLOCK_MONOTONIC)) {}
+  double seconds() const { return now(clock_) - start_; }
+  double wall_seconds() const { return now(CLOCK_MONOTONIC) - wall_start_; }
 
  private:
-  double now() const {
+  static double now(clockid_t clock) {
     timespec t{};
-    clock_gettime(clock_, &t);
+    clock_gettime(clock, &t);
     return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
   }
   clockid_t clock_;
-  double start_;
+  double start_, wall_start_;
 };
 
-// Sets the counters FLOP (per iteration), GFLOP/s and peak for a benchmark whose every
-// iteration does `flops_per_iteration` FLOP on `threads` threads: the rate is per
-// `threads` CPU seconds of the loop (a worker that spins waiting for work counts as busy;
-// time spent descheduled does not), and peak is its fraction of `threads` times
-// fma_peak_now(), measured as the loop ends (plain values, so the table shows no "/s"
-// suffix).
-inline void report_flops(benchmark::State& state, double flops_per_iteration, const CpuTimer& loop, int threads = 1) {
-  const double seconds = loop.seconds() / threads;
-  const double rate = seconds > 0 ? flops_per_iteration * static_cast<double>(state.iterations()) / seconds : 0.0;
+// Sets the counters FLOP (per iteration), GFLOP/s, peak and peak_wall for a benchmark
+// whose every iteration does `flops_per_iteration` FLOP on `threads` threads: the rate is
+// per `threads` CPU seconds of the loop (a worker that spins waiting for work counts as
+// busy; time spent descheduled does not), peak is its fraction of `threads` times
+// fma_peak_now(), measured as the loop ends, and peak_wall the same fraction from the
+// loop's wall time, which also counts the time the machine gave to other work (plain
+// values, so the table shows no "/s" suffix).
+inline void report_flops(benchmark::State& state, double flops_per_iteration, const LoopTimer& loop, int threads = 1) {
+  const double flops = flops_per_iteration * static_cast<double>(state.iterations());
+  const double seconds = loop.seconds() / threads, wall = loop.wall_seconds();
+  const double rate = seconds > 0 ? flops / seconds : 0.0;
+  const double peak = fma_peak_now() * threads;
   state.counters["FLOP"] = flops_per_iteration;
   state.counters["GFLOP/s"] = rate * 1e-9;
-  state.counters["peak"] = rate / (fma_peak_now() * threads);
+  state.counters["peak"] = rate / peak;
+  state.counters["peak_wall"] = wall > 0 ? flops / wall / peak : 0.0;
 }
 
 }  // namespace xplore::bench

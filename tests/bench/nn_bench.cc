@@ -12,7 +12,8 @@
 // sampling and sorting are not counted, though their time is), GFLOP/s, and peak: the
 // fraction of the FMA peak of that many cores, which the program measures first on one
 // core (fma_peak.h; the context line). Rates are per CPU second of the process over the
-// thread count (see report()), so a loaded machine's figures stay comparable.
+// thread count (see report()), so a loaded machine's figures stay comparable; peak_wall
+// is the same fraction from the loop's wall time.
 #include <benchmark/benchmark.h>
 
 #include <time.h>
@@ -105,9 +106,9 @@ Mlp make_critic(std::uint64_t seed, int threads) {
 }
 
 // the loop's CPU time over every thread, and the rate against `threads` cores' peak
-using xplore::bench::CpuTimer;
-CpuTimer process_timer() { return CpuTimer(CLOCK_PROCESS_CPUTIME_ID); }
-void report(benchmark::State& state, double flops_per_iteration, const CpuTimer& loop) {
+using xplore::bench::LoopTimer;
+LoopTimer process_timer() { return LoopTimer(CLOCK_PROCESS_CPUTIME_ID); }
+void report(benchmark::State& state, double flops_per_iteration, const LoopTimer& loop) {
   xplore::bench::report_flops(state, flops_per_iteration, loop, threads_of(state));
 }
 
@@ -120,7 +121,7 @@ void BM_Gemm(benchmark::State& state) {
   const auto a = random_values(static_cast<std::size_t>(m) * k, 1), w = random_values(static_cast<std::size_t>(n) * k, 2);
   std::vector<float> c(static_cast<std::size_t>(m) * n), storage;
   namespace d = xplore::nn::detail;
-  const CpuTimer loop = process_timer();
+  const LoopTimer loop = process_timer();
   for (auto _ : state) {
     const auto b = d::prepare_b(k, n, w.data(), k, true, storage, threads_of(state));
     d::gemm(m, a.data(), k, false, b, c.data(), n, d::Epilogue{.accumulate = false}, threads_of(state));
@@ -158,7 +159,7 @@ void BM_MlpTrainStep(benchmark::State& state) {
   const auto x = random_values(static_cast<std::size_t>(rows) * (kObs + kAct), 2);
   const auto target = random_values(rows, 3);
   std::vector<float> dy(rows);
-  const CpuTimer loop = process_timer();
+  const LoopTimer loop = process_timer();
   for (auto _ : state) {
     net.zero_grad();
     const auto y = net.forward(x.data(), rows);
@@ -181,7 +182,7 @@ void run_cem(benchmark::State& state, int groups, const CemShape& c = kPaperCem)
   cem.set_threads(threads_of(state));
   std::vector<float> best(static_cast<std::size_t>(groups) * c.act);
   Rng rng(4);
-  const CpuTimer loop = process_timer();
+  const LoopTimer loop = process_timer();
   for (auto _ : state) {
     cem.maximize_critic(groups, rng, net, obs.data(), best.data());
     benchmark::DoNotOptimize(best.data());
@@ -233,7 +234,7 @@ void BM_Td3CemCriticUpdate(benchmark::State& state) {
   Rig rig(threads_of(state));
   Rng rng(8);
   rig.streams[0]->sample(rng, 0, rig.batch.size(), rig.batch);
-  const CpuTimer loop = process_timer();
+  const LoopTimer loop = process_timer();
   for (auto _ : state) rig.x->learner->update(rig.batch);
   report(state, td3_update_flops(static_cast<double>(rig.batch.size())), loop);
 }
@@ -242,7 +243,7 @@ void BM_Td3CemCriticUpdate(benchmark::State& state) {
 // from Q's networks, Q's update, Qx's update
 void BM_QXploreIteration(benchmark::State& state) {
   Rig rig(threads_of(state));
-  const CpuTimer loop = process_timer();
+  const LoopTimer loop = process_timer();
   for (auto _ : state) {
     rig.x->explorer->make_batch(rig.streams, rig.batch);
     rig.x->learner->update(rig.batch);
