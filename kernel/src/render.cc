@@ -52,15 +52,12 @@ void restore(Experiment& x, const fs::path& checkpoint) {
 
 // The learner's values along the played steps, into `file` and one summary an episode
 std::vector<EpisodeValues> trace_values(Experiment& x, const PlayedSteps& steps, bool greedy_is_played,
-                                        const fs::path& file) {
-  if (!x.learner_params.has("gamma"))
-    throw std::invalid_argument("--values: learner " + x.manifest.learner.id +
-                                " has no 'gamma' parameter, and the discounted return needs one");
+                                        ValuesCsv& file) {
   const double gamma = x.learner_params.get_real("gamma");
   const std::vector<double> returns = steps.returns_to_go(gamma);
   const std::vector<float> q = steps.values_of_actions(*x.learner);
   const std::vector<float> q_greedy = greedy_is_played ? q : steps.values_of_greedy_actions(*x.learner);
-  steps.write_csv(file, returns, q, q_greedy);
+  file.write(steps, returns, q, q_greedy);
   std::vector<EpisodeValues> out;
   for (std::size_t i = 0, first = 0; i < steps.size(); ++i) {
     if (i == first) out.push_back({q[i], q_greedy[i], returns[i], 0, 0, 0});
@@ -87,6 +84,13 @@ RenderSummary render_episodes(Experiment& x, const std::optional<fs::path>& chec
   if (o.output.empty() && o.values.empty()) throw std::invalid_argument("nothing to write: give -o, --values or both");
   std::optional<VideoWriter> video;
   if (!o.output.empty()) video.emplace(o.output, o.fps, o.strip_frames);
+  std::optional<ValuesCsv> values_csv;
+  if (!o.values.empty()) {
+    if (!x.learner_params.has("gamma"))
+      throw std::invalid_argument("--values: learner " + x.manifest.learner.id +
+                                  " has no 'gamma' parameter, and the discounted return needs one");
+    values_csv.emplace(o.values);
+  }
   if (checkpoint) restore(x, *checkpoint);
   Rng random = x.root.derive("render");
   const Policy policy = choose_policy(x, o.policy, random);
@@ -134,7 +138,7 @@ RenderSummary render_episodes(Experiment& x, const std::optional<fs::path>& chec
     s.height = frame.height;
     s.bytes = video->finish();
   }
-  if (!o.values.empty()) s.values = trace_values(x, played, o.policy == "learner", o.values);
+  if (values_csv) s.values = trace_values(x, played, o.policy == "learner", *values_csv);
   return s;
 }
 

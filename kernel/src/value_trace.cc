@@ -3,7 +3,9 @@
 #include "value_trace.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <stdexcept>
 
 namespace xplore::kernel {
@@ -52,18 +54,41 @@ std::vector<double> PlayedSteps::returns_to_go(double gamma) const {
   return g;
 }
 
-void PlayedSteps::write_csv(const std::filesystem::path& file, std::span<const double> returns,
-                            std::span<const float> q_played, std::span<const float> q_greedy) const {
-  if (returns.size() != size() || q_played.size() != size() || q_greedy.size() != size())
-    throw std::invalid_argument("PlayedSteps::write_csv: one value per step expected in every column");
-  std::FILE* out = std::fopen(file.c_str(), "w");
-  if (!out) throw std::runtime_error("cannot write " + file.string());
-  std::fprintf(out, "episode,step,reward,return_to_go,q_played,q_greedy\n");
-  for (std::size_t i = 0; i < size(); ++i)
-    std::fprintf(out, "%d,%d,%.9g,%.9g,%.9g,%.9g\n", episode_[i], step_[i], reward_[i], returns[i], q_played[i],
-                 q_greedy[i]);
-  const bool failed = std::ferror(out) != 0;
-  if (std::fclose(out) != 0 || failed) throw std::runtime_error("cannot write " + file.string() + " (disk full?)");
+ValuesCsv::ValuesCsv(std::filesystem::path file) : file_(std::move(file)), partial_(file_.string() + ".partial") {
+  std::error_code ec;
+  if (file_.has_parent_path()) std::filesystem::create_directories(file_.parent_path(), ec);
+  if (ec) throw std::runtime_error("--values: cannot write " + file_.string() + ": " + ec.message());
+  out_ = std::fopen(partial_.c_str(), "w");
+  if (!out_) throw std::runtime_error("--values: cannot write " + partial_.string() + ": " + std::strerror(errno));
+}
+
+ValuesCsv::~ValuesCsv() {
+  if (!out_) return;
+  std::fclose(out_);
+  std::error_code ec;
+  std::filesystem::remove(partial_, ec);
+}
+
+void ValuesCsv::write(const PlayedSteps& steps, std::span<const double> returns, std::span<const float> q_played,
+                      std::span<const float> q_greedy) {
+  const std::size_t n = steps.size();
+  if (!out_) throw std::logic_error("ValuesCsv::write: already written");
+  if (returns.size() != n || q_played.size() != n || q_greedy.size() != n)
+    throw std::invalid_argument("ValuesCsv::write: one value per step expected in every column");
+  std::fprintf(out_, "episode,step,reward,return_to_go,q_played,q_greedy\n");
+  for (std::size_t i = 0; i < n; ++i)
+    std::fprintf(out_, "%d,%d,%.9g,%.9g,%.9g,%.9g\n", steps.episode(i), steps.step(i), steps.reward(i), returns[i],
+                 q_played[i], q_greedy[i]);
+  const bool failed = std::ferror(out_) != 0;
+  const bool closed = std::fclose(out_) == 0;
+  out_ = nullptr;
+  std::error_code ec;
+  if (failed || !closed) {
+    std::filesystem::remove(partial_, ec);
+    throw std::runtime_error("--values: cannot write " + partial_.string() + " (disk full?)");
+  }
+  std::filesystem::rename(partial_, file_, ec);
+  if (ec) throw std::runtime_error("--values: cannot rename " + partial_.string() + " to " + file_.string() + ": " + ec.message());
 }
 
 }  // namespace xplore::kernel

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdio>
 #include <filesystem>
 #include <span>
 #include <string>
@@ -33,17 +34,34 @@ class PlayedSteps {
   // each step's discounted return to the end of its episode (cut where the episode was)
   std::vector<double> returns_to_go(double gamma) const;
 
-  // episode,step,reward,return_to_go,q_played,q_greedy, one row a step
-  void write_csv(const std::filesystem::path& file, std::span<const double> returns, std::span<const float> q_played,
-                 std::span<const float> q_greedy) const;
-
   int episode(std::size_t i) const { return episode_[i]; }
+  int step(std::size_t i) const { return step_[i]; }
+  float reward(std::size_t i) const { return reward_[i]; }
 
  private:
   std::vector<float> values(Learner& learner, const std::vector<float>& actions) const;
   std::size_t obs_dim_, act_dim_;
   std::vector<int> episode_, step_;
   std::vector<float> obs_, action_, reward_;
+};
+
+// The values CSV: opened (as FILE.partial, its folders made) before anything is played,
+// so a path that cannot be written fails at once, and renamed to FILE only when written
+// whole; a render that fails on the way leaves nothing behind.
+class ValuesCsv {
+ public:
+  explicit ValuesCsv(std::filesystem::path file);
+  ~ValuesCsv();
+  ValuesCsv(const ValuesCsv&) = delete;
+  ValuesCsv& operator=(const ValuesCsv&) = delete;
+
+  // episode,step,reward,return_to_go,q_played,q_greedy, a row a step; then FILE is there
+  void write(const PlayedSteps& steps, std::span<const double> returns, std::span<const float> q_played,
+             std::span<const float> q_greedy);
+
+ private:
+  std::filesystem::path file_, partial_;
+  std::FILE* out_ = nullptr;
 };
 
 }  // namespace xplore::kernel

@@ -79,10 +79,13 @@ set +e
 "$xplore" render "$run_dir" -o "$work/x.avi" 2>"$work/err1.txt"; code1=$?
 "$xplore" render "$run_dir" -o "$work/x.gif" --size 10x10 2>"$work/err2.txt"; code2=$?
 "$xplore" render "$run_dir" -o "$work/x.gif" --policy qx 2>"$work/err3.txt"; code3=$?
+"$xplore" render "$run_dir" --values "$work/values.csv/q.csv" 2>"$work/err4.txt"; code4=$?
 set -e
 [[ $code0 == 2 ]] && grep -q "nothing to write: give -o" "$work/err0.txt" || fail "no output: exit $code0: $(cat "$work/err0.txt")"
 [[ $code1 == 2 ]] && grep -q "expected .mp4, .gif or .png" "$work/err1.txt" || fail "avi: exit $code1: $(cat "$work/err1.txt")"
 [[ $code2 == 2 ]] && grep -q -- "--size: expects WIDTHxHEIGHT" "$work/err2.txt" || fail "size: exit $code2: $(cat "$work/err2.txt")"
 [[ $code3 == 1 ]] && grep -q "this run has: learner, random" "$work/err3.txt" || fail "policy: exit $code3: $(cat "$work/err3.txt")"
+[[ $code4 == 1 ]] && grep -q -- "--values: cannot write .*values.csv" "$work/err4.txt" || fail "values under a file: exit $code4: $(cat "$work/err4.txt")"
 [[ ! -e $work/x.gif && ! -e $work/x.gif.partial.gif ]] || fail "a refused render left a file"
-echo "refusals: exit codes 2, 2, 2, 1 with clear messages"
+[[ -z $(find "$work" -name '*.partial*') ]] || fail "partial files left: $(find "$work" -name '*.partial*')"
+echo "refusals: exit codes 2, 2, 2, 1, 1 with clear messages; no partial file left"
