@@ -120,7 +120,7 @@ RenderSummary render_episodes(Experiment& x, const std::optional<fs::path>& chec
     for (int t = 0; t < limit; ++t) {
       policy(obs, action);
       const StepResult r = env.step(action, next);
-      if (!o.values.empty()) played.add(e, obs, action, r.reward);
+      if (values_csv) played.add(e, obs, action, r.reward);
       obs.swap(next);
       ret += r.reward;
       if (!std::isnan(r.is_success)) success = r.is_success;
