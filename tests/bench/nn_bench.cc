@@ -135,6 +135,7 @@ void BM_Gemm(benchmark::State& state) {
 // One job of `threads` parts that each touch only their own counter (a cache line apart):
 // the time the pool takes to hand a job to its workers and hear back, the fixed cost every
 // parallel product and CEM phase pays (wall time per job; CPU time counts the spinning).
+// Not a workload: it only runs at 2 threads and more.
 void BM_PoolHandover(benchmark::State& state) {
   const int threads = threads_of(state);
   struct alignas(64) Counter {
@@ -296,7 +297,13 @@ void thread_args(benchmark::internal::Benchmark* b) {
 }
 
 BENCHMARK(BM_Gemm)->ArgNames({"threads", "m"})->ArgsProduct({bench_threads(), {256, 8192}})->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_PoolHandover)->ArgName("threads")->ArgsProduct({bench_threads()})->Unit(benchmark::kNanosecond);
+// the hand-over at every thread count above 1 (at 1 there is none: the parts run inline)
+void handover_args(benchmark::internal::Benchmark* b) {
+  b->ArgName("threads")->Unit(benchmark::kNanosecond);
+  for (const auto n : bench_threads())
+    if (n > 1) b->Arg(n);
+}
+BENCHMARK(BM_PoolHandover)->Apply(handover_args);
 BENCHMARK(BM_MlpTrainStep)->Apply(thread_args);
 BENCHMARK(BM_CemAct)->Apply(thread_args)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CemTargets)->Apply(thread_args);
