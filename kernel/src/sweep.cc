@@ -88,6 +88,18 @@ std::vector<std::string> overrides_of(const toml::table& t) {
   return out;
 }
 
+// A table's entries in the order the file lists them (toml++ iterates in key order): the
+// variants and axes run in the order their author wrote them
+std::vector<std::pair<const toml::key*, const toml::node*>> in_file_order(const toml::table& t) {
+  std::vector<std::pair<const toml::key*, const toml::node*>> entries;
+  for (auto&& [k, v] : t) entries.emplace_back(&k, &v);
+  std::stable_sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) {
+    const toml::source_position x = a.first->source().begin, y = b.first->source().begin;
+    return x.line != y.line ? x.line < y.line : x.column < y.column;
+  });
+  return entries;
+}
+
 const toml::table& table_at(const toml::table& parent, const std::string& key, const std::string& what) {
   const toml::node* n = parent.get(key);
   if (!n->is_table()) throw ManifestError(at(n->source()) + what + " must be a table");
@@ -148,30 +160,32 @@ Sweep load_sweep(const fs::path& file, const SweepOverrides& cli) {
   std::vector<Choice> choices = {{"", {}}};
   auto cross_axis = [&](const toml::table& axis, const std::string& where) {
     std::vector<Choice> crossed;
+    const auto entries = in_file_order(axis);
     for (const Choice& c : choices)
-      for (auto&& [k, v] : axis) {
-        if (!v.is_table()) throw ManifestError(at(v.source()) + where + "." + std::string(k.str()) + " must be a table of overrides");
+      for (const auto& [k, v] : entries) {
+        const std::string name(k->str());
+        if (!v->is_table()) throw ManifestError(at(v->source()) + where + "." + name + " must be a table of overrides");
         Choice d = c;
         if (!d.label.empty()) d.label += '_';
-        d.label += label_part(std::string(k.str()));
-        for (auto& o : overrides_of(*v.as_table())) d.overrides.push_back(std::move(o));
+        d.label += label_part(name);
+        for (auto& o : overrides_of(*v->as_table())) d.overrides.push_back(std::move(o));
         crossed.push_back(std::move(d));
       }
     if (!crossed.empty()) choices = std::move(crossed);
   };
   if (sw.contains("variants")) cross_axis(table_at(sw, "variants", "sweep.variants"), "sweep.variants");
   if (sw.contains("axes"))
-    for (auto&& [name, axis] : table_at(sw, "axes", "sweep.axes")) {
-      const std::string where = "sweep.axes." + std::string(name.str());
-      if (!axis.is_table()) throw ManifestError(at(axis.source()) + where + " must be a table of named override sets");
-      cross_axis(*axis.as_table(), where);
+    for (const auto& [name, axis] : in_file_order(table_at(sw, "axes", "sweep.axes"))) {
+      const std::string where = "sweep.axes." + std::string(name->str());
+      if (!axis->is_table()) throw ManifestError(at(axis->source()) + where + " must be a table of named override sets");
+      cross_axis(*axis->as_table(), where);
     }
   if (sw.contains("grid")) {
-    for (auto&& [k, v] : table_at(sw, "grid", "sweep.grid")) {
-      const std::string key(k.str());
-      const auto* values = v.as_array();
-      if (!values || values->empty()) throw ManifestError(at(v.source()) + "sweep.grid." + key + " must be a non-empty list of values");
-      if (key.find('.') == std::string::npos) throw ManifestError(at(k.source()) + "a grid key is section.key, e.g. \"learner.lr\"");
+    for (const auto& [k, v] : in_file_order(table_at(sw, "grid", "sweep.grid"))) {
+      const std::string key(k->str());
+      const auto* values = v->as_array();
+      if (!values || values->empty()) throw ManifestError(at(v->source()) + "sweep.grid." + key + " must be a non-empty list of values");
+      if (key.find('.') == std::string::npos) throw ManifestError(at(k->source()) + "a grid key is section.key, e.g. \"learner.lr\"");
       const std::string short_key = key.substr(key.rfind('.') + 1);
       std::vector<Choice> crossed;
       for (const Choice& c : choices)

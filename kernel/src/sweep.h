@@ -38,7 +38,7 @@ struct Sweep {
   std::filesystem::path base;  // the manifest runs start from
   std::string name;
   std::filesystem::path dir;   // <output>/<name>
-  std::vector<SweepRun> runs;  // variants x grid x seeds, in that order
+  std::vector<SweepRun> runs;  // variants x axes x grid x seeds, in that order, each as the file lists it
 };
 
 // What the command line changes in a sweep: all optional.

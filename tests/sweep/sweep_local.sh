@@ -23,6 +23,9 @@ grep -q 'noise = "uniform"' "$work/tiny/uniform_lr-0.001/seed2/manifest.resolved
 grep -Eq "^lr = (0.0003|3e-04|0.00029999999999999997)$" "$work/tiny/uniform_lr-3e-04/seed1/manifest.resolved.toml" ||
   fail "the grid value was not applied: $(ls "$work/tiny")"
 grep -q "hidden" "$work/tiny/logs/broken_lr-0.001_seed1.log" || fail "the failed run's log does not say why"
+# the runs start in the file's order (gaussian, uniform, broken), not the keys' (broken first)
+[[ $(grep -m1 '^start' "$work/first.txt") == "start   gaussian_lr-0.001"*"seed 1" ]] ||
+  fail "the first run to start: $(grep -m1 '^start' "$work/first.txt"), expected gaussian_lr-0.001 seed 1"
 "$xplore" sweep status "$work/tiny" >"$work/status.txt"
 cat "$work/status.txt"
 grep -q "12 runs:  8 done  4 failed" "$work/status.txt" || fail "status counts"
