@@ -125,13 +125,14 @@ int run_manifest(const RunArgs& a, bool sweep_run) {
   return 0;
 }
 
-// --output, --seeds and --set of a sweep command.
+// --output, --seeds, --variants and --set of a sweep command.
 SweepOverrides sweep_overrides(const SweepArgs& a) {
   SweepOverrides o;
   // a path typed on the command line is relative to the working folder (a sweep file's
   // own output = "..." is relative to the file)
   if (!a.output.empty()) o.output = fs::absolute(a.output);
   o.seeds = a.seeds;
+  o.variants = a.variants;
   o.settings = a.overrides;
   return o;
 }
@@ -242,6 +243,11 @@ int cmd_sweep(const SweepArgs& a) {
       std::string list;
       for (const auto seed : a.seeds) list += (list.empty() ? "" : ",") + std::to_string(seed);
       o.run_args.insert(o.run_args.end(), {"--seeds", list});
+    }
+    if (!a.variants.empty()) {
+      std::string list;
+      for (const auto& v : a.variants) list += (list.empty() ? "" : ",") + v;
+      o.run_args.insert(o.run_args.end(), {"--variants", list});
     }
     if (a.plugins.allow_writable) o.run_args.push_back("--allow-writable-plugins");
     o.sbatch_args = a.sbatch;

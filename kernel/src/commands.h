@@ -45,6 +45,7 @@ struct SweepArgs {
   std::vector<std::string> sbatch;
   std::string output;  // in place of the file's sweep.output; relative to the working folder
   std::vector<std::int64_t> seeds;
+  std::vector<std::string> variants;  // only these of the file's variants
   std::vector<std::string> overrides;
   PluginOptions plugins;
 };

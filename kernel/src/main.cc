@@ -70,7 +70,7 @@ void add_overrides(CLI::App& cmd, std::vector<std::string>& overrides, const cha
   cmd.add_option("--set", overrides, what)->type_name(form)->allow_extra_args(false);
 }
 
-// --output, --seeds and --set of every sweep command, and the plugins its runs load
+// --output, --seeds, --variants and --set of every sweep command, and the plugins its runs load
 void add_sweep_options(CLI::App& cmd, SweepArgs& a) {
   cmd.add_option("--output", a.output, "the sweep folder's parent, in place of the file's sweep.output")->type_name("DIR");
   cmd.add_option("--seeds", a.seeds, "these seeds, in place of the file's sweep.seeds")
@@ -78,6 +78,10 @@ void add_sweep_options(CLI::App& cmd, SweepArgs& a) {
       ->delimiter(',')
       ->allow_extra_args(false)
       ->check(whole_number(0));
+  cmd.add_option("--variants", a.variants, "only these of the file's sweep.variants, in the file's order")
+      ->type_name("NAME,...")
+      ->delimiter(',')
+      ->allow_extra_args(false);
   add_overrides(cmd, a.overrides, "a setting for every run, after the variants' (repeatable)");
   add_plugin_options(cmd, a.plugins);
 }

@@ -18,6 +18,7 @@
 #include <toml++/toml.h>
 
 #include "manifest.h"
+#include "suggest.h"
 
 namespace fs = std::filesystem;
 
@@ -158,9 +159,22 @@ Sweep load_sweep(const fs::path& file, const SweepOverrides& cli) {
 
   // the variants, then each named axis, then the grid: every combination
   std::vector<Choice> choices = {{"", {}}};
-  auto cross_axis = [&](const toml::table& axis, const std::string& where) {
+  auto cross_axis = [&](const toml::table& axis, const std::string& where, const std::vector<std::string>& only = {}) {
     std::vector<Choice> crossed;
-    const auto entries = in_file_order(axis);
+    auto entries = in_file_order(axis);
+    if (!only.empty()) {
+      std::vector<std::string> names;
+      std::string known;
+      for (const auto& [k, v] : entries) {
+        names.emplace_back(k->str());
+        known += (known.empty() ? "" : ", ") + names.back();
+      }
+      for (const std::string& name : only)
+        if (std::find(names.begin(), names.end(), name) == names.end())
+          throw ManifestError(file.string() + ": --variants: '" + name + "' is not one of " + where +
+                              did_you_mean(name, names) + "; it has: " + known);
+      std::erase_if(entries, [&](const auto& e) { return std::find(only.begin(), only.end(), e.first->str()) == only.end(); });
+    }
     for (const Choice& c : choices)
       for (const auto& [k, v] : entries) {
         const std::string name(k->str());
@@ -173,7 +187,11 @@ Sweep load_sweep(const fs::path& file, const SweepOverrides& cli) {
       }
     if (!crossed.empty()) choices = std::move(crossed);
   };
-  if (sw.contains("variants")) cross_axis(table_at(sw, "variants", "sweep.variants"), "sweep.variants");
+  if (sw.contains("variants")) {
+    cross_axis(table_at(sw, "variants", "sweep.variants"), "sweep.variants", cli.variants);
+  } else if (!cli.variants.empty()) {
+    throw ManifestError(file.string() + ": --variants: this sweep has no [sweep.variants]");
+  }
   if (sw.contains("axes"))
     for (const auto& [name, axis] : in_file_order(table_at(sw, "axes", "sweep.axes"))) {
       const std::string where = "sweep.axes." + std::string(name->str());

@@ -45,6 +45,7 @@ struct Sweep {
 struct SweepOverrides {
   std::filesystem::path output;         // in place of sweep.output (the sweep folder's parent)
   std::vector<std::int64_t> seeds;      // in place of sweep.seeds
+  std::vector<std::string> variants;    // only these of sweep.variants (each must be one)
   std::vector<std::string> settings;    // --set overrides for every run, after the variants'
 };
 

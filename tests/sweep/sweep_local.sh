@@ -31,6 +31,19 @@ cat "$work/status.txt"
 grep -q "12 runs:  8 done  4 failed" "$work/status.txt" || fail "status counts"
 grep -Eq "^  gaussian_lr-0.001 +2/2 " "$work/status.txt" || fail "status table"
 
+# --variants picks variants by name (with --seeds, the runs of one variant and seed), in
+# a folder of its own here; a name that is not a variant is refused with the ones there are
+"$xplore" sweep "$here/tiny_sweep.toml" --output "$work/only" --variants uniform --seeds 2 --jobs 1 >"$work/only.txt" 2>&1 ||
+  fail "--variants uniform: $(cat "$work/only.txt")"
+[[ $(cd "$work/only/tiny" && find . -name metrics.csv | sort | tr '\n' ' ') == "./uniform_lr-0.001/seed2/metrics.csv ./uniform_lr-3e-04/seed2/metrics.csv " ]] ||
+  fail "--variants uniform --seeds 2 ran: $(cd "$work/only/tiny" && find . -name metrics.csv | tr '\n' ' ')"
+set +e
+"$xplore" sweep "$here/tiny_sweep.toml" --output "$work/only" --variants unifrom >"$work/only_bad.txt" 2>&1
+code=$?
+set -e
+[[ $code == 2 ]] && grep -q "'unifrom' is not one of sweep.variants (did you mean 'uniform'?); it has: gaussian, uniform, broken" "$work/only_bad.txt" ||
+  fail "--variants unifrom: exit $code: $(cat "$work/only_bad.txt")"
+
 # again: the done runs are skipped, the failed ones tried again (and fail again)
 set +e
 "$xplore" sweep "$here/tiny_sweep.toml" --output "$work" --jobs 2 >"$work/second.txt" 2>&1
