@@ -291,8 +291,8 @@ fs::path write_report(const std::vector<RunRecord>& given, const ReportOptions& 
   fs::path folder = fs::absolute(o.out).lexically_normal();
   if (folder.filename().empty()) folder = folder.parent_path();
   md << "# " << folder.filename().string() << ": results\n\n";
-  md << "Made by `xplore report` from " << runs.size()
-     << " run folders; run it again on the same folders to make this page again. ";
+  md << "Made by `xplore report` from " << runs.size() << (runs.size() == 1 ? " run folder" : " run folders")
+     << "; run it again on the same folders to make this page again. ";
   if (!unfinished.empty()) {
     md << "Left out, not at their `trainer.total_steps` yet:";
     for (const RunRecord* r : unfinished) {
