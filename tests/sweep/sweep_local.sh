@@ -31,6 +31,12 @@ cat "$work/status.txt"
 grep -q "12 runs:  8 done  4 failed" "$work/status.txt" || fail "status counts"
 grep -Eq "^  gaussian_lr-0.001 +2/2 " "$work/status.txt" || fail "status table"
 
+# with axes and a grid too, every part in the file's order (order_sweep.toml lists zeta
+# before alpha, pendulum before mountain, tau before lr)
+order=$("$xplore" sweep status "$here/order_sweep.toml" --output "$work/order" | awk '/0\/1/ { print $1 }' | tr '\n' ' ')
+[[ $order == "zeta_pendulum_tau-0.01_lr-0.001 zeta_mountain_tau-0.01_lr-0.001 alpha_pendulum_tau-0.01_lr-0.001 alpha_mountain_tau-0.01_lr-0.001 " ]] ||
+  fail "order_sweep's runs in the order: $order"
+
 # --variants picks variants by name (with --seeds, the runs of one variant and seed), in
 # a folder of its own here; a name that is not a variant is refused with the ones there are
 "$xplore" sweep "$here/tiny_sweep.toml" --output "$work/only" --variants uniform --seeds 2 --jobs 1 >"$work/only.txt" 2>&1 ||
