@@ -7,6 +7,9 @@
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
+#include <string>
+
+#include "xplore/batch.h"
 
 namespace xplore::kernel {
 

@@ -10,12 +10,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <span>
-#include <string>
 #include <vector>
 
-#include "xplore/batch.h"
 #include "xplore/learner.h"
-#include "xplore/space.h"
 
 namespace xplore::kernel {
 
