@@ -4,6 +4,7 @@ add_library(xplore_sdk SHARED
   src/action_noise.cc
   src/archive.cc
   src/batch.cc
+  src/env.cc
   src/episode_guard.cc
   src/explorer.cc
   src/metrics.cc

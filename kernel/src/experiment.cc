@@ -126,6 +126,8 @@ std::unique_ptr<Experiment> build_experiment(Manifest manifest, const PluginLoad
     throw ComponentError(describe(x->env_ref) + ": observation space is malformed: " + why);
   if (auto why = x->spec.action.validate(); !why.empty())
     throw ComponentError(describe(x->env_ref) + ": action space is malformed: " + why);
+  if (auto why = check_measure_names(x->spec.episode_measures); !why.empty())
+    throw ComponentError(describe(x->env_ref) + ": spec().episode_measures: " + why);
 
   LearnerContext lctx{x->spec, x->root.derive("learner"), r.threads, "learner"};
   auto learner = std::make_shared<GuardedLearner>(make_learner(x->learner_ref, x->learner_params, lctx),
@@ -182,6 +184,9 @@ std::unique_ptr<Experiment> build_experiment(Manifest manifest, const PluginLoad
   }
   for (int i = 0; i < actors; ++i) {
     x->actor_envs.push_back(make_env(x->env_ref, x->env_params, EnvContext{"actor" + std::to_string(i)}));
+    if (x->actor_envs.back()->spec().episode_measures != x->spec.episode_measures)
+      throw ComponentError(describe(x->env_ref) + ": instance actor" + std::to_string(i) +
+                           " names other episode measures than instance eval");
     x->streams.push_back(std::make_unique<ReplayBuffer>(t.replay_capacity, obs_dim, act_dim));
   }
   return x;

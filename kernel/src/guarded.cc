@@ -133,6 +133,10 @@ int GuardedExplorer::num_actors() const {
   return guarded(who_, "num_actors", clock_, [&] { return inner_->num_actors(); });
 }
 
+std::string GuardedExplorer::actor_name(int actor) const {
+  return guarded(who_, "actor_name", clock_, [&] { return inner_->actor_name(actor); });
+}
+
 void GuardedExplorer::act(int actor, std::span<const float> obs, std::span<float> action) {
   guarded(who_, "act", clock_, [&] { inner_->act(actor, obs, action); });
   check_finite(action, "action", who_, "act", clock_);

@@ -49,6 +49,7 @@ class GuardedExplorer final : public Explorer {
   GuardedExplorer(std::shared_ptr<Explorer> inner, std::string who, const RunClock& clock);
 
   int num_actors() const override;
+  std::string actor_name(int actor) const override;
   void act(int actor, std::span<const float> obs, std::span<float> action) override;
   void observe(int actor, const TransitionView& t) override;
   void make_batch(std::span<ReplayBuffer* const> streams, Batch& batch) override;

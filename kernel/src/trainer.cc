@@ -67,9 +67,11 @@ Trainer::Trainer(Experiment& x, RunStore& store) : x_(x), store_(store) {
     a.obs.resize(obs_dim);
     a.next_obs.resize(obs_dim);
     a.action.resize(act_dim);
+    a.measures.resize(spec.episode_measures.size());
     streams_.push_back(a.stream);
     reset_actor(i);
   }
+  measure_values_.resize(spec.episode_measures.size());
   warmup_rng_ = x_.root.derive("warmup");
   batch_.resize(static_cast<std::size_t>(x_.trainer.batch_size), obs_dim, act_dim);
   next_checkpoint_ = x_.trainer.checkpoint_every;
@@ -148,10 +150,43 @@ void Trainer::act_and_store(std::size_t i) {
       if (recent_returns_.size() == kRecentReturns) recent_returns_.erase(recent_returns_.begin());
       recent_returns_.push_back(a.episode_return);
     }
+    record_measures(i);
     reset_actor(i);
   } else {
     std::swap(a.obs, a.next_obs);
   }
+}
+
+std::string Trainer::read_measures(Env& env, const std::string& who, std::vector<double>& out) {
+  if (out.empty()) return "";
+  std::fill(out.begin(), out.end(), std::nan(""));
+  try {
+    env.measure_episode(out);
+  } catch (const std::exception& e) {
+    throw ComponentError(describe(x_.env_ref) + " (" + who + "): measure_episode failed at step " +
+                         std::to_string(step_) + ": " + e.what());
+  }
+  const auto& names = x_.spec.episode_measures;
+  for (std::size_t k = 0; k < out.size(); ++k)
+    if (!std::isfinite(out[k])) {
+      char value[32];
+      std::snprintf(value, sizeof value, "%g", out[k]);
+      return "episode measure " + names[k] + " " + value;
+    }
+  return "";
+}
+
+void Trainer::record_measures(std::size_t i) {
+  auto& a = actors_[i];
+  const std::string who = "actor " + std::to_string(i);
+  if (const std::string bad = read_measures(*a.env, who, measure_values_); !bad.empty()) {
+    const std::string what = describe(x_.env_ref) + " (" + who + "): non-finite " + bad + " at step " + std::to_string(step_);
+    if (!x_.trainer.skip_nan_episodes)
+      throw ComponentError(what + " (trainer.on_nan = \"stop\"; \"skip-episode\" leaves such episodes out of the measures)");
+    store_.log("left an episode out of the measures: " + what);
+    return;
+  }
+  for (std::size_t k = 0; k < measure_values_.size(); ++k) a.measures[k].add(measure_values_[k]);
 }
 
 // Greedy episodes on the eval env with fixed seeds (the same at every evaluation, so
@@ -161,6 +196,7 @@ EvalResult Trainer::evaluate(const std::function<void(std::span<const float>, st
   const auto& spec = x_.spec;
   std::vector<float> obs(spec.observation.dim()), action(spec.action.dim());
   double sum = 0, sum_sq = 0, successes = 0, success_known = 0;
+  std::vector<double> measures(spec.episode_measures.size()), measure_sums(measures.size(), 0.0);
   std::int64_t skipped = 0;
   const auto n = x_.trainer.eval_episodes;
   for (std::int64_t k = 0; k < n; ++k) {
@@ -178,6 +214,7 @@ EvalResult Trainer::evaluate(const std::function<void(std::span<const float>, st
         if (!std::isnan(r.is_success)) success = r.is_success;
         if (r.terminated || r.truncated) break;
       }
+      if (bad.empty()) bad = read_measures(env, "evaluation", measures);
     } catch (const ComponentError&) {
       throw;
     } catch (const std::exception& e) {
@@ -193,6 +230,7 @@ EvalResult Trainer::evaluate(const std::function<void(std::span<const float>, st
     }
     sum += ret;
     sum_sq += ret * ret;
+    for (std::size_t m = 0; m < measures.size(); ++m) measure_sums[m] += measures[m];
     if (!std::isnan(success)) {
       successes += success;
       success_known += 1;
@@ -203,6 +241,7 @@ EvalResult Trainer::evaluate(const std::function<void(std::span<const float>, st
   e.mean_return = counted > 0 ? sum / counted : std::nan("");
   e.std_return = counted > 0 ? std::sqrt(std::max(0.0, sum_sq / counted - e.mean_return * e.mean_return)) : std::nan("");
   e.success_rate = success_known > 0 ? successes / success_known : std::nan("");
+  for (double m : measure_sums) e.measures.push_back(counted > 0 ? m / counted : std::nan(""));
   return e;
 }
 
@@ -223,21 +262,35 @@ void Trainer::evaluate_and_record(bool with_eval) {
     train_return /= static_cast<double>(recent_returns_.size());
   }
   row.emplace_back("train_return", train_return);
+  // the env's episode measures of each actor's training episodes since the last row:
+  // env/x_max with one actor, env/q_actor/x_max, env/qx_actor/x_max with several
+  const auto& measure_names = x_.spec.episode_measures;
+  for (std::size_t i = 0; i < actors_.size(); ++i) {
+    const std::string prefix =
+        actors_.size() == 1 ? "env/" : "env/" + x_.explorer->actor_name(static_cast<int>(i)) + "/";
+    for (std::size_t k = 0; k < measure_names.size(); ++k) {
+      row.emplace_back(prefix + measure_names[k], actors_[i].measures[k].mean_or_nan());
+      actors_[i].measures[k].reset();
+    }
+  }
   summary_.final_eval.clear();
   // without evaluation the row keeps the same columns, empty (NaN) where they would be
-  const EvalResult none{std::nan(""), std::nan(""), std::nan("")};
+  const EvalResult none{std::nan(""), std::nan(""), std::nan(""), std::vector<double>(measure_names.size(), std::nan(""))};
   const EvalResult main =
       with_eval ? evaluate([&](auto obs, auto act) { x_.learner->act(obs, ActMode::greedy, act); }) : none;
   if (with_eval) summary_.final_eval.emplace_back("learner", main);
   row.emplace_back("eval_return", main.mean_return);
   row.emplace_back("eval_return_std", main.std_return);
   row.emplace_back("eval_success", main.success_rate);
+  for (std::size_t k = 0; k < measure_names.size(); ++k) row.emplace_back("eval_" + measure_names[k], main.measures[k]);
   for (int p = 0; p < static_cast<int>(policies.size()); ++p) {
     const EvalResult e =
         with_eval ? evaluate([&](auto obs, auto act) { x_.explorer->eval_act(p, obs, act); }) : none;
     if (with_eval) summary_.final_eval.emplace_back(policies[p], e);
     row.emplace_back(policies[p] + "/eval_return", e.mean_return);
     row.emplace_back(policies[p] + "/eval_success", e.success_rate);
+    for (std::size_t k = 0; k < measure_names.size(); ++k)
+      row.emplace_back(policies[p] + "/eval_" + measure_names[k], e.measures[k]);
   }
   Metrics m;
   x_.learner->report(m);
@@ -305,6 +358,7 @@ void Trainer::write_checkpoint() {
     s.put_f64("episode_return", a.episode_return);
     s.put_u64("episode_steps", static_cast<std::uint64_t>(a.episode_steps));
     s.put_u64("episode_index", a.episode_index);
+    for (std::size_t m = 0; m < a.measures.size(); ++m) a.measures[m].save(s, "measure/" + x_.spec.episode_measures[m]);
     if (a.episode_steps > 0) {
       auto e = s.scope("env");
       a.env->save_state(e);
@@ -356,6 +410,12 @@ void Trainer::restore(const fs::path& checkpoint) {
     a.episode_return = s.get_f64("episode_return");
     a.episode_steps = static_cast<std::int64_t>(s.get_u64("episode_steps"));
     a.episode_index = s.get_u64("episode_index");
+    // a checkpoint of a build before the env measured anything: the averages start afresh
+    for (std::size_t m = 0; m < a.measures.size(); ++m) {
+      const std::string key = "measure/" + x_.spec.episode_measures[m];
+      if (s.has(key + "/count")) a.measures[m].load(s, key);
+      else a.measures[m].reset();
+    }
     if (a.episode_steps > 0) {
       a.env->load_state(s.scope("env"));
     } else {

@@ -20,6 +20,7 @@ namespace xplore::kernel {
 // reports none).
 struct EvalResult {
   double mean_return = 0, std_return = 0, success_rate = 0;
+  std::vector<double> measures;  // the env's episode measures, each averaged over the episodes
 };
 
 struct TrainSummary {
@@ -53,6 +54,7 @@ class Trainer {
     double episode_return = 0;
     std::int64_t episode_steps = 0;
     std::uint64_t episode_index = 0;  // episodes started; seeds the next reset
+    std::vector<RunningAverage> measures;  // the env's episode measures since the last row
   };
 
   TrainSummary run_loop();
@@ -62,6 +64,11 @@ class Trainer {
   // episode runs and the evaluation columns are left empty.
   void evaluate_and_record(bool with_eval = true);
   EvalResult evaluate(const std::function<void(std::span<const float>, std::span<float>)>& policy);
+  // Adds the episode measures of actor i's episode that has just ended to its averages.
+  void record_measures(std::size_t i);
+  // The env's measures of the episode it has just played, or "" when all are finite (a
+  // non-finite one is named, as "measure x_max nan"); `who` names the instance in errors.
+  std::string read_measures(Env& env, const std::string& who, std::vector<double>& out);
   bool can_checkpoint_now() const;
   void write_checkpoint();
   void print_progress();
@@ -78,6 +85,7 @@ class Trainer {
   std::int64_t skipped_episodes_ = 0;  // trainer.on_nan = "skip-episode": not checkpointed, logged
   static constexpr std::size_t kRecentReturns = 10;  // train_return is their mean
   std::vector<double> recent_returns_;  // reserved for kRecentReturns
+  std::vector<double> measure_values_;  // one episode's measures, scratch
   std::int64_t next_checkpoint_ = 0;
   double wall_before_ = 0;  // wall seconds of earlier sessions of this run
   std::chrono::steady_clock::time_point start_, last_progress_;

@@ -11,7 +11,6 @@
 
 namespace xplore {
 
-EnvUsageError::~EnvUsageError() = default;
 
 Space Space::box(std::vector<float> low, std::vector<float> high) {
   if (low.size() != high.size())

@@ -27,6 +27,7 @@ expect() {
 # random actions end every episode early, so only the constant ones reach the limit
 expect fault/Faulty-v0 none 0
 expect fault/Faulty-v0 jittery_terminates_never_truncates 1 truncates_at_the_limit
+expect fault/Faulty-v0 measure_not_saved 1 saved_state_continues_identically
 expect fault/FaultyLearner-v0 none 0
 expect fault/FaultyLearner-v0 update_noop 1 update_learns_from_its_batches
 expect fault/FaultyLearner-v0 td_error_bootstraps_terminal 1 td_error_at_terminal_transitions_is_q_minus_reward

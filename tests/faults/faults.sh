@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
 # Plugin faults injected by a test plugin (faulty_env.cc): step throws, a NaN observation,
-# an infinite reward, an observation that changes size, a factory that hangs. Each run
-# must stop with an error naming plugin, component and step, keep its log and its last
-# checkpoint, and that checkpoint must resume; with trainer.on_nan = "skip-episode" a NaN
-# costs one episode and the run goes on.
+# an infinite reward, an observation that changes size, a NaN episode measure, a factory
+# that hangs. Each run must stop with an error naming plugin, component and step, keep its
+# log and its last checkpoint, and that checkpoint must resume; with trainer.on_nan =
+# "skip-episode" a NaN costs one episode (a NaN measure only its measures) and the run goes on.
 #   faults.sh XPLORE PLUGIN_DIR MANIFEST WORK_DIR
 set -euo pipefail
 xplore=$1 plugins=$2 manifest=$3 work=$4
@@ -57,6 +57,8 @@ run_fault inf_reward "non-finite reward inf at step 250" --set env.fault=inf_rew
 resume_clean inf_reward
 run_fault grow_observation "observation size changed from 2 to 3 at step 251" --set env.fault=grow_observation
 resume_clean grow_observation
+run_fault nan_measure "non-finite episode measure x_max nan at step 250" --set env.fault=nan_measure
+resume_clean nan_measure
 
 # skip-episode: the NaN episode is dropped, the run finishes
 injected=$((injected + 1))
@@ -65,6 +67,15 @@ injected=$((injected + 1))
 grep -q "skipped 1 episodes" "$work/skip.log" || fail "skip-episode: no count of skipped episodes"
 grep -q "skipped an episode: .*observation\[1\] nan at step 250" "$work/skip/faulty/seed1/log.txt" || fail "skip-episode: log.txt"
 echo "skip-episode: one episode dropped at step 250, the run finished"
+
+# skip-episode and a NaN measure: the episode's measures are left out, its transitions kept
+injected=$((injected + 1))
+"$xplore" run "$manifest" --plugin-path "$plugins" --set run.output="$work/skip_measure" --set env.fault=nan_measure \
+  --set trainer.on_nan=skip-episode >"$work/skip_measure.log" 2>&1 ||
+  { cat "$work/skip_measure.log"; fail "skip-episode with a NaN measure: the run failed"; }
+grep -q "left an episode out of the measures: .*episode measure x_max nan at step 250" \
+  "$work/skip_measure/faulty/seed1/log.txt" || fail "skip-episode with a NaN measure: log.txt"
+echo "skip-episode: a NaN measure left out at step 250, the run finished"
 
 # a factory that hangs: stopped after run.factory_timeout_s, before any run folder exists
 injected=$((injected + 1))

@@ -13,6 +13,10 @@ namespace {
 const char* kActorNames[2] = {"q_actor", "qx_actor"};
 }  // namespace
 
+std::string QXplore::actor_name(int actor) const {
+  return actor >= 0 && actor < num_actors() ? kActorNames[actor] : Explorer::actor_name(actor);
+}
+
 QXplore::QXplore(Config config, const ExplorerContext& context)
     : config_(std::move(config)),
       spec_(context.spec),

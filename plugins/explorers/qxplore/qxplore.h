@@ -29,6 +29,8 @@ class QXplore final : public Explorer {
   QXplore(Config config, const ExplorerContext& context);
 
   int num_actors() const override { return config_.single_policy ? 1 : 2; }
+  // "q_actor" (actor 0, Q's policy) and "qx_actor" (actor 1, Qx's)
+  std::string actor_name(int actor) const override;
   // Actor 0: Q's greedy action plus noise; actor 1: Qx's greedy action plus noise.
   void act(int actor, std::span<const float> obs, std::span<float> action) override;
   // Counts the actors' training episodes and goals.

@@ -37,6 +37,11 @@ struct EnvSpec {
   // whose flat observation is an image (pixel games); empty for a plain vector. The
   // product equals observation.dim(). Learners with convolutions read it.
   std::vector<std::size_t> observation_shape;
+  // The names of the figures the env measures over each episode beside its return (how
+  // far the torso got, how far the block moved), in the order measure_episode writes
+  // them; empty for an env that measures nothing. Each name is lower-case letters, digits
+  // and '_', starting with a letter (check_measure_names), and unique.
+  std::vector<std::string> episode_measures;
 };
 
 // An RGB picture of an env's state: rows top to bottom, 3 bytes per pixel.
@@ -99,6 +104,13 @@ class Env {
     return false;
   }
 
+  // Optional: the figures named in spec().episode_measures for the episode so far (since
+  // the last reset), one per name into `out` (as many values as names). The kernel reads
+  // them after the step that ends an episode and averages them over the episodes between
+  // two metrics rows. They are part of the episode's state: an env that saves its state
+  // mid-episode saves them too, so a resumed episode measures what it would have.
+  virtual void measure_episode(std::span<double> out) const { (void)out; }
+
   // Goal environments: the reward step would give for these goals.
   virtual float compute_reward(std::span<const float> achieved, std::span<const float> desired) const {
     (void)achieved;
@@ -106,6 +118,11 @@ class Env {
     throw EnvUsageError("compute_reward: not a goal environment");
   }
 };
+
+// "" when every name of an EnvSpec's episode_measures is well formed (a lower-case
+// letter, then lower-case letters, digits or '_'; at most 48 characters) and unique; else
+// what is wrong, naming the measure.
+std::string check_measure_names(const std::vector<std::string>& names);
 
 // What the kernel tells an env at construction.
 struct EnvContext {

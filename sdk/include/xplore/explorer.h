@@ -49,6 +49,10 @@ class Explorer {
   // env instance and replay stream, in this order.
   virtual int num_actors() const = 0;
 
+  // The name of actor `actor` in metric columns ("env/q_actor/x_max"); "actor<k>" unless
+  // the explorer names its actors. Used only when there are several.
+  virtual std::string actor_name(int actor) const { return "actor" + std::to_string(actor); }
+
   // The behaviour action of actor `actor` for an observation.
   virtual void act(int actor, std::span<const float> obs, std::span<float> action) = 0;
 

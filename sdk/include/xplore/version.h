@@ -7,7 +7,7 @@
 namespace xplore {
 
 // Bumped whenever the layout of PluginDescriptor or any component interface changes.
-inline constexpr std::uint32_t kAbiVersion = 5;
+inline constexpr std::uint32_t kAbiVersion = 6;
 
 // The SDK's release; a plugin built against SDK major.minor loads in a kernel with the
 // same major and an equal or newer minor.

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "xplore/testing/conformance.h"
@@ -29,11 +30,20 @@ class EnvConformance : public ::testing::TestWithParam<EnvCase> {
     return env;
   }
 
+  // The env's episode measures now, appended to a trace.
+  static void add_measures(const Env& env, std::vector<double>& trace) {
+    std::vector<double> m(env.spec().episode_measures.size(), std::nan(""));
+    env.measure_episode(m);
+    trace.insert(trace.end(), m.begin(), m.end());
+  }
+
   // A rollout of `steps` random actions (drawn from a fixed stream) after reset(seed);
-  // observations and rewards in one flat vector, episodes restarted as they end.
-  static std::vector<float> rollout(Env& env, std::uint64_t seed, int steps) {
+  // observations, rewards and episode measures in one flat vector, episodes restarted as
+  // they end.
+  static std::vector<double> rollout(Env& env, std::uint64_t seed, int steps) {
     const auto& spec = env.spec();
-    std::vector<float> obs(spec.observation.dim()), act(spec.action.dim()), trace;
+    std::vector<float> obs(spec.observation.dim()), act(spec.action.dim());
+    std::vector<double> trace;
     Rng actions(1234);
     env.reset(seed, obs);
     trace.insert(trace.end(), obs.begin(), obs.end());
@@ -42,6 +52,7 @@ class EnvConformance : public ::testing::TestWithParam<EnvCase> {
       const StepResult r = env.step(act, obs);
       trace.insert(trace.end(), obs.begin(), obs.end());
       trace.push_back(r.reward);
+      add_measures(env, trace);
       if (r.terminated || r.truncated) env.reset(std::nullopt, obs);
     }
     return trace;
@@ -65,6 +76,35 @@ TEST_P(EnvConformance, spaces_well_formed) {
     for (std::size_t d : spec.observation_shape) product *= d;
     EXPECT_EQ(spec.observation_shape.size(), 3u) << "an image shape is (height, width, channels)";
     EXPECT_EQ(product, spec.observation.dim()) << "observation_shape does not multiply to the observation size";
+  }
+  EXPECT_EQ(check_measure_names(spec.episode_measures), "") << "spec().episode_measures";
+}
+
+// An env that names episode measures writes a finite value for each, after reset and
+// after every step (into a buffer filled with NaN first, so one it leaves unwritten fails).
+TEST_P(EnvConformance, episode_measures_are_finite) {
+  auto env = make();
+  const auto& spec = env->spec();
+  if (spec.episode_measures.empty()) GTEST_SKIP() << "the env measures nothing over its episodes";
+  std::vector<float> obs(spec.observation.dim()), act(spec.action.dim());
+  std::vector<double> m(spec.episode_measures.size());
+  auto check = [&](const std::string& when) {
+    std::fill(m.begin(), m.end(), std::nan(""));
+    env->measure_episode(m);
+    for (std::size_t k = 0; k < m.size(); ++k)
+      ASSERT_TRUE(std::isfinite(m[k])) << "episode measure " << spec.episode_measures[k] << " is " << m[k] << " " << when;
+  };
+  Rng rng(9);
+  env->reset(4, obs);
+  check("after reset");
+  for (int t = 0; t < 300; ++t) {
+    spec.action.sample(rng, act);
+    const StepResult r = env->step(act, obs);
+    check("after step " + std::to_string(t));
+    if (r.terminated || r.truncated) {
+      env->reset(std::nullopt, obs);
+      check("after a reset at step " + std::to_string(t));
+    }
   }
 }
 
@@ -197,13 +237,16 @@ TEST_P(EnvConformance, saved_state_continues_identically) {
   if (!env->save_state(w)) GTEST_SKIP() << "the env does not save its state (checkpoints wait for episode ends)";
   const auto bytes = w.serialize();
   auto continue_from = [&](Env& e, Rng actions) {
-    std::vector<float> trace, o(spec.observation.dim()), a(spec.action.dim());
+    std::vector<float> o(spec.observation.dim()), a(spec.action.dim());
+    std::vector<double> trace;
+    add_measures(e, trace);
     for (int t = 0; t < spec.max_episode_steps + 5; ++t) {
       spec.action.sample(actions, a);
       const StepResult r = e.step(a, o);
       trace.insert(trace.end(), o.begin(), o.end());
       trace.push_back(r.reward);
       trace.push_back(r.terminated ? 1.0f : 0.0f);
+      add_measures(e, trace);
       if (r.terminated || r.truncated) e.reset(std::nullopt, o);
     }
     return trace;

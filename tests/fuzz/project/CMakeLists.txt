@@ -66,7 +66,7 @@ add_executable(fuzz_manifest fuzz_manifest.cc
   ${kernel}/manifest.cc ${kernel}/suggest.cc ${kernel}/experiment.cc ${kernel}/components.cc ${kernel}/loader.cc
   ${kernel}/guarded.cc
   ${kernel}/sha256.cc
-  ${sdk}/params.cc ${sdk}/plugin.cc ${sdk}/replay.cc ${sdk}/rng.cc ${sdk}/space.cc ${sdk}/batch.cc ${sdk}/explorer.cc
+  ${sdk}/params.cc ${sdk}/plugin.cc ${sdk}/replay.cc ${sdk}/rng.cc ${sdk}/space.cc ${sdk}/env.cc ${sdk}/batch.cc ${sdk}/explorer.cc
   ${sdk}/archive.cc)
 target_include_directories(fuzz_manifest PRIVATE ${Boost_INCLUDE_DIRS})
 # the loader's install folder (nothing is loaded from it here)
