@@ -71,6 +71,30 @@ def test_goal_envs_say_is_success_and_compute_reward():
     assert batch.shape == (2,)
 
 
+def test_the_step_that_ends_an_episode_carries_its_measures():
+    env = xplore.make("classic/MountainCarContinuous-v0", max_episode_steps=30)
+    assert env.episode_measures == ("x_max",)
+    obs, _ = env.reset(seed=1)
+    start = float(obs[0])
+    highest = start
+    for t in range(30):
+        obs, *_, terminated, truncated, info = env.step(np.ones(1, np.float32))
+        highest = max(highest, float(obs[0]))
+        if t < 29:
+            assert "episode_measures" not in info and not (terminated or truncated)
+            assert env.measure_episode()["x_max"] == pytest.approx(highest, abs=1e-6)
+    assert truncated and info["episode_measures"]["x_max"] == pytest.approx(highest, abs=1e-6)
+    assert highest > start  # pushing right moved it
+    fetch = xplore.make("mujoco/FetchPush-v1", max_episode_steps=2)
+    fetch.reset(seed=3)
+    *_, info = fetch.step(np.zeros(4, np.float32))
+    assert "episode_measures" not in info
+    *_, info = fetch.step(np.zeros(4, np.float32))
+    assert set(info["episode_measures"]) == {"object_moved", "grip_object_min", "goal_distance"}
+    assert info["episode_measures"]["object_moved"] < 1e-3  # a still arm does not move the block
+    assert xplore.make("classic/Pendulum-v1").episode_measures == ()
+
+
 @pytest.mark.parametrize("env_id", ["mujoco/HalfCheetah-v2", "bullet/HalfCheetah-v2", "minatar/Breakout-v0"])
 def test_render_returns_an_rgb_array(env_id):
     env = gymnasium.make(xplore.gymnasium_id(env_id), render_mode="rgb_array", render_width=64, render_height=48)

@@ -96,6 +96,14 @@ class NativeEnv {
   }
   const std::string& who() const { return who_; }
   std::int64_t steps() const { return step_; }
+  const std::vector<std::string>& episode_measures() const { return spec_.episode_measures; }
+
+  // The env's measures of the episode so far, one per name of episode_measures.
+  std::vector<double> measure_episode() const {
+    std::vector<double> out(spec_.episode_measures.size(), std::nan(""));
+    if (!out.empty()) call("measure_episode after step " + std::to_string(step_), [&] { env_->measure_episode(out); });
+    return out;
+  }
 
   void reset(std::optional<std::uint64_t> seed, FloatArray obs) {
     check_size(obs.size(), spec_.observation.dim(), "reset: the observation array");
@@ -206,6 +214,8 @@ NB_MODULE(_core, m) {
       .def_prop_ro("goal", &NativeEnv::goal)
       .def_prop_ro("who", &NativeEnv::who)
       .def_prop_ro("steps", &NativeEnv::steps)
+      .def_prop_ro("episode_measures", &NativeEnv::episode_measures)
+      .def("measure_episode", &NativeEnv::measure_episode)
       .def("reset", &NativeEnv::reset, nb::arg("seed").none(), nb::arg("obs"))
       .def("step", &NativeEnv::step, nb::arg("action"), nb::arg("obs"))
       .def("render", &NativeEnv::render, nb::arg("width"), nb::arg("height"))

@@ -84,6 +84,9 @@ class XploreEnv(gymnasium.Env):
         self.max_episode_steps = self._native.max_episode_steps
         # (goal_dim, achieved_offset, desired_offset) where the env is a goal env
         self.goal_layout = self._native.goal
+        # what the env measures over an episode beside its return ("x_max", ...): the
+        # step that ends an episode puts them in info["episode_measures"]
+        self.episode_measures = tuple(self._native.episode_measures)
 
     def _new_obs(self):
         return np.empty(self._obs_shape, np.float32)
@@ -105,7 +108,13 @@ class XploreEnv(gymnasium.Env):
         obs = self._new_obs()
         reward, terminated, truncated, success = self._native.step(a, obs)
         info = {} if math.isnan(success) else {"is_success": bool(success)}
+        if (terminated or truncated) and self.episode_measures:
+            info["episode_measures"] = dict(zip(self.episode_measures, self._native.measure_episode()))
         return self._out(obs), float(reward), bool(terminated), bool(truncated), info
+
+    def measure_episode(self) -> dict:
+        """The env's episode measures of the episode so far (since the last reset), by name."""
+        return dict(zip(self.episode_measures, self._native.measure_episode()))
 
     def render(self):
         if self.render_mode is None:

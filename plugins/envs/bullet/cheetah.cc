@@ -117,6 +117,7 @@ BulletCheetah::BulletCheetah(Config config) : config_(config), episode_(id(confi
   spec_.observation = Space::box(kObservationDim, -big, big);
   spec_.action = Space::box(kActionDim, -1.0f, 1.0f);
   spec_.max_episode_steps = config_.max_episode_steps;
+  spec_.episode_measures = {"x_max", "x_min"};
   build_world(start_qpos_, start_qvel_);
 }
 
@@ -263,6 +264,7 @@ void BulletCheetah::reset(std::optional<std::uint64_t> seed, std::span<float> ob
   for (int i = 0; i < kNq; ++i) start_qvel_[i] = s * rng_.normal();
   actions_.clear();
   build_world(start_qpos_, start_qvel_);
+  x_max_ = x_min_ = x();
   episode_.begin();
   write_observation(observation);
 }
@@ -290,7 +292,10 @@ StepResult BulletCheetah::step(std::span<const float> action, std::span<float> o
   substeps(a);
   actions_.insert(actions_.end(), a.begin(), a.end());
   StepResult r;
-  r.reward = static_cast<float>(reward(x_before, x(), a));
+  const double x_after = x();
+  r.reward = static_cast<float>(reward(x_before, x_after, a));
+  x_max_ = std::max(x_max_, x_after);
+  x_min_ = std::min(x_min_, x_after);
   r.truncated = episode_.count_step(config_.max_episode_steps);
   episode_.end_if(r.truncated);
   write_observation(observation);
@@ -306,6 +311,8 @@ bool BulletCheetah::save_state(ArchiveWriter& out) const {
   const auto q = qpos(), v = qvel();
   out.put_doubles("qpos", q);
   out.put_doubles("qvel", v);
+  out.put_f64("x_max", x_max_);
+  out.put_f64("x_min", x_min_);
   return true;
 }
 
@@ -329,8 +336,16 @@ void BulletCheetah::load_state(const ArchiveReader& in) {
   // replay: the same world from the same start under the same actions gives the same bits,
   // contact caches and warm starts included
   build_world(start_q, start_v);
+  double x_max = x(), x_min = x();
   for (std::size_t t = 0; t < actions.size(); t += kActionDim) {
     substeps(std::span<const float>(actions).subspan(t, kActionDim));
+    x_max = std::max(x_max, x());
+    x_min = std::min(x_min, x());
+  }
+  // the saved reach where there is one (states saved before the env measured have none)
+  if (in.has("x_max")) {
+    x_max = in.get_f64("x_max");
+    x_min = in.get_f64("x_min");
   }
   if (qpos() != q || qvel() != v) {
     // another build or machine: go on from the saved joint state (closely, not bit for bit)
@@ -347,6 +362,14 @@ void BulletCheetah::load_state(const ArchiveReader& in) {
   actions_ = std::move(actions);
   episode_ = std::move(episode);
   rng_ = rng;
+  x_max_ = x_max;
+  x_min_ = x_min;
+}
+
+void BulletCheetah::measure_episode(std::span<double> out) const {
+  episode_.check_size("measure buffer", out.size(), 2);
+  out[0] = x_max_;
+  out[1] = x_min_;
 }
 
 double BulletCheetah::reward(double x_before, double x_after, std::span<const float> action) const {

@@ -57,6 +57,9 @@ class BulletCheetah : public Env {
   // Rebuilds the world, replays the episode from its start state, and checks the result
   // against the saved joint state: the next step continues bit for bit (see README.md).
   void load_state(const ArchiveReader& in) override;
+  // x_max and x_min: the furthest the torso's x has been forward and back this episode,
+  // its start included (as the MuJoCo cheetah measures them).
+  void measure_episode(std::span<double> out) const override;
   // Draws a side view in software (no GL): the capsules over a striped floor, a camera
   // that follows the torso's x at a fixed height.
   bool render(int width, int height, Frame& frame) override;
@@ -90,6 +93,7 @@ class BulletCheetah : public Env {
   EpisodeGuard episode_;
   std::array<double, kNq> start_qpos_{}, start_qvel_{};
   std::vector<float> actions_;  // the clipped actions since start_*: the replay log
+  double x_max_ = 0.0, x_min_ = 0.0;  // this episode's reach, for measure_episode
 };
 
 }  // namespace xplore::bullet

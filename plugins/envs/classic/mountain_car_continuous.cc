@@ -23,6 +23,7 @@ MountainCarContinuous::MountainCarContinuous(Config config) : config_(config) {
                                  {static_cast<float>(kMaxPosition), static_cast<float>(kMaxSpeed)});
   spec_.action = Space::box(1, -1.0f, 1.0f);
   spec_.max_episode_steps = config_.max_episode_steps;
+  spec_.episode_measures = {"x_max"};
 }
 
 void MountainCarContinuous::reset(std::optional<std::uint64_t> seed, std::span<float> observation) {
@@ -31,6 +32,7 @@ void MountainCarContinuous::reset(std::optional<std::uint64_t> seed, std::span<f
   // start: position ~ U(-0.6, -0.4), at rest
   position_ = uniform_double(rng_, -0.6, -0.4);
   velocity_ = 0.0;
+  x_max_ = position_;
   episode_.begin();
   write_observation(observation);
 }
@@ -73,6 +75,7 @@ StepResult MountainCarContinuous::step(std::span<const float> action, std::span<
                                    : position >= kGoalPosition && velocity >= config_.goal_velocity;
   position_ = static_cast<float>(position);
   velocity_ = static_cast<float>(velocity);
+  x_max_ = std::max(x_max_, position_);
 
   StepResult r;
   r.terminated = at_goal;
@@ -91,6 +94,22 @@ void MountainCarContinuous::set_state(double position, double velocity) {
   episode_.check_running("set_state()");
   position_ = std::clamp(position, kMinPosition, kMaxPosition);
   velocity_ = std::clamp(velocity, -kMaxSpeed, kMaxSpeed);
+  x_max_ = std::max(x_max_, position_);
+}
+
+void MountainCarContinuous::load_state(const ArchiveReader& in) {
+  // states saved before the env measured its episodes have no x_max: the reach starts here
+  if (in.has("x_max")) {
+    load_env_state(in, rng_, episode_, {{"position", &position_}, {"velocity", &velocity_}, {"x_max", &x_max_}});
+  } else {
+    load_env_state(in, rng_, episode_, {{"position", &position_}, {"velocity", &velocity_}});
+    x_max_ = position_;
+  }
+}
+
+void MountainCarContinuous::measure_episode(std::span<double> out) const {
+  episode_.check_size("measure buffer", out.size(), 1);
+  out[0] = x_max_;
 }
 
 void MountainCarContinuous::write_observation(std::span<float> observation) const {

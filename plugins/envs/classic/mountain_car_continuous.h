@@ -51,12 +51,13 @@ class MountainCarContinuous : public Env {
 
   // Mid-episode state for exact checkpoints.
   bool save_state(ArchiveWriter& out) const override {
-    save_env_state(out, rng_, episode_, {{"position", position_}, {"velocity", velocity_}});
+    save_env_state(out, rng_, episode_, {{"position", position_}, {"velocity", velocity_}, {"x_max", x_max_}});
     return true;
   }
-  void load_state(const ArchiveReader& in) override {
-    load_env_state(in, rng_, episode_, {{"position", &position_}, {"velocity", &velocity_}});
-  }
+  void load_state(const ArchiveReader& in) override;
+  // x_max: the furthest right the car has been this episode, its start included (the goal
+  // is at 0.45).
+  void measure_episode(std::span<double> out) const override;
 
  private:
   void write_observation(std::span<float> observation) const;
@@ -67,6 +68,7 @@ class MountainCarContinuous : public Env {
   EpisodeGuard episode_{"classic/MountainCarContinuous-v0"};
   double position_ = 0.0;
   double velocity_ = 0.0;
+  double x_max_ = 0.0;  // this episode's reach, for measure_episode
 };
 
 }  // namespace xplore::classic

@@ -106,6 +106,7 @@ Fetch::Fetch(Config config)
   spec_.action = Space::box(kActionDim, -1.0f, 1.0f);
   spec_.max_episode_steps = config_.max_episode_steps;
   spec_.goal = GoalLayout{kGoalDim, kAchievedOffset, kDesiredOffset};
+  spec_.episode_measures = {"object_moved", "grip_object_min", "goal_distance"};
 }
 
 void Fetch::reset(std::optional<std::uint64_t> seed, std::span<float> observation) {
@@ -149,6 +150,10 @@ void Fetch::reset(std::optional<std::uint64_t> seed, std::span<float> observatio
   if (figures_.target_in_the_air && rng_.uniform() < 0.5f) goal_[2] += rng_.uniform(0.0f, 0.45f);
 
   mj_forward(m, d);
+  const double* object = d->site_xpos + 3 * object_site_;
+  std::copy(object, object + 3, object_start_.begin());
+  measures_ = {0.0, std::numeric_limits<double>::infinity(), 0.0};
+  update_measures();
   episode_.begin();
   write_observation(observation);
 }
@@ -179,6 +184,7 @@ StepResult Fetch::step(std::span<const float> action, std::span<float> observati
   mj_kinematics(m, d);
   mj_comPos(m, d);
   mj_comVel(m, d);
+  update_measures();
 
   write_observation(observation);
   const auto obs = std::span<const float>(observation);
@@ -196,6 +202,8 @@ bool Fetch::save_state(ArchiveWriter& out) const {
   episode_.save(out);
   out.put_rng("rng", rng_);
   out.put_doubles("goal", goal_);
+  out.put_doubles("object_start", object_start_);
+  out.put_doubles("measures", measures_);
   sim_.save(out);
   return true;
 }
@@ -208,10 +216,42 @@ void Fetch::load_state(const ArchiveReader& in) {
   in.get_rng("rng", rng);
   Vec3 goal;
   in.get_doubles("goal", goal);
+  // states saved before the env measured its episodes: the measures start from here
+  const bool measured = in.has("measures");
+  Vec3 object_start{};
+  std::array<double, 3> measures{};
+  if (measured) {
+    in.get_doubles("object_start", object_start);
+    in.get_doubles("measures", measures);
+  }
   sim_.load(in);
   episode_ = std::move(episode);
   rng_ = rng;
   goal_ = goal;
+  if (measured) {
+    object_start_ = object_start;
+    measures_ = measures;
+  } else {
+    const double* object = sim_.data()->site_xpos + 3 * object_site_;
+    std::copy(object, object + 3, object_start_.begin());
+    measures_ = {0.0, std::numeric_limits<double>::infinity(), 0.0};
+    update_measures();
+  }
+}
+
+void Fetch::update_measures() {
+  const mjData* d = sim_.data();
+  const double* grip = d->site_xpos + 3 * grip_site_;
+  const double* object = d->site_xpos + 3 * object_site_;
+  auto dist = [](const double* a, const double* b) { return std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]); };
+  measures_[0] = std::max(measures_[0], dist(object, object_start_.data()));
+  measures_[1] = std::min(measures_[1], dist(grip, object));
+  measures_[2] = dist(object, goal_.data());
+}
+
+void Fetch::measure_episode(std::span<double> out) const {
+  episode_.check_size("measure buffer", out.size(), measures_.size());
+  std::copy(measures_.begin(), measures_.end(), out.begin());
 }
 
 bool Fetch::render(int width, int height, Frame& frame) {

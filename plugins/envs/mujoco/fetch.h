@@ -79,6 +79,10 @@ class Fetch : public Env {
   // Draws the scene offscreen (EGL): the table from the front left, the goal as a green sphere.
   bool render(int width, int height, Frame& frame) override;
   float compute_reward(std::span<const float> achieved, std::span<const float> desired) const override;
+  // object_moved: the furthest the object has been from where it started this episode;
+  // grip_object_min: the closest the grip point has come to the object; goal_distance: the
+  // object's distance from the goal now (at an episode's end, where it ended). Metres.
+  void measure_episode(std::span<double> out) const override;
 
   // The goal of the running episode.
   const Vec3& goal() const { return goal_; }
@@ -89,6 +93,8 @@ class Fetch : public Env {
 
  private:
   void write_observation(std::span<float> observation) const;
+  // Brings the episode's measures up to the current state (object_start_ set).
+  void update_measures();
 
   Config config_;
   const FetchFigures& figures_;
@@ -99,6 +105,9 @@ class Fetch : public Env {
   EpisodeGuard episode_;
   std::unique_ptr<SceneRenderer> renderer_;  // made at the first render
   Vec3 goal_{};
+  // the episode's measures: where the object started, and measure_episode's three figures
+  Vec3 object_start_{};
+  std::array<double, 3> measures_{};
   // addresses in the model, looked up once
   int grip_site_ = 0, object_site_ = 0, mocap_ = 0;
   int grip_qpos_ = 0, object_qpos_ = 0;

@@ -55,6 +55,7 @@ HalfCheetah::HalfCheetah(Config config)
   spec_.observation = Space::box(observation_dim_, -big, big);
   spec_.action = Space::box(kActionDim, -1.0f, 1.0f);
   spec_.max_episode_steps = config_.max_episode_steps;
+  spec_.episode_measures = {"x_max", "x_min"};
 }
 
 void HalfCheetah::reset(std::optional<std::uint64_t> seed, std::span<float> observation) {
@@ -68,6 +69,7 @@ void HalfCheetah::reset(std::optional<std::uint64_t> seed, std::span<float> obse
   for (int i = 0; i < m->nq; ++i) d->qpos[i] = m->qpos0[i] + rng_.uniform(-s, s);
   for (int i = 0; i < m->nv; ++i) d->qvel[i] = s * rng_.normal();
   mj_forward(m, d);
+  x_max_ = x_min_ = x();
   episode_.begin();
   write_observation(observation);
 }
@@ -89,7 +91,10 @@ StepResult HalfCheetah::step(std::span<const float> action, std::span<float> obs
   if (config_.timing == CheetahTiming::vime) update_positions();
 
   StepResult r;
-  r.reward = static_cast<float>(reward(x_before, x(), a));
+  const double x_after = x();
+  r.reward = static_cast<float>(reward(x_before, x_after, a));
+  x_max_ = std::max(x_max_, x_after);
+  x_min_ = std::min(x_min_, x_after);
   r.truncated = episode_.count_step(config_.max_episode_steps);
   episode_.end_if(r.truncated);
   write_observation(observation);
@@ -99,6 +104,8 @@ StepResult HalfCheetah::step(std::span<const float> action, std::span<float> obs
 bool HalfCheetah::save_state(ArchiveWriter& out) const {
   episode_.save(out);
   out.put_rng("rng", rng_);
+  out.put_f64("x_max", x_max_);
+  out.put_f64("x_min", x_min_);
   sim_.save(out);
   return true;
 }
@@ -109,9 +116,20 @@ void HalfCheetah::load_state(const ArchiveReader& in) {
   episode.load(in);
   Rng rng;
   in.get_rng("rng", rng);
+  // states saved before the env measured its episodes: the reach starts from here
+  const bool measured = in.has("x_max");
+  const double x_max = measured ? in.get_f64("x_max") : 0.0, x_min = measured ? in.get_f64("x_min") : 0.0;
   sim_.load(in);
   episode_ = std::move(episode);
   rng_ = rng;
+  x_max_ = measured ? x_max : x();
+  x_min_ = measured ? x_min : x();
+}
+
+void HalfCheetah::measure_episode(std::span<double> out) const {
+  episode_.check_size("measure buffer", out.size(), 2);
+  out[0] = x_max_;
+  out[1] = x_min_;
 }
 
 bool HalfCheetah::render(int width, int height, Frame& frame) {

@@ -64,6 +64,9 @@ class HalfCheetah : public Env {
   bool save_state(ArchiveWriter& out) const override;
   // Restores what save_state wrote, all or nothing; the next step continues bit for bit.
   void load_state(const ArchiveReader& in) override;
+  // x_max and x_min: the furthest the rewarded x (x()) has been forward and back this
+  // episode, its start included.
+  void measure_episode(std::span<double> out) const override;
   // Draws the scene offscreen (EGL): a camera that follows the torso from the side.
   bool render(int width, int height, Frame& frame) override;
 
@@ -99,6 +102,7 @@ class HalfCheetah : public Env {
   int torso_body_ = 1;
   Rng rng_{0};
   EpisodeGuard episode_;
+  double x_max_ = 0.0, x_min_ = 0.0;  // this episode's reach, for measure_episode
   std::unique_ptr<SceneRenderer> renderer_;  // made at the first render
 };
 
