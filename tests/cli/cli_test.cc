@@ -2,7 +2,10 @@
 // End-to-end tests of the xplore command through a real process and real files.
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "cli_helpers.h"
 
@@ -31,6 +34,43 @@ TEST_F(CliRun, tiny_run_writes_metrics_and_the_resolved_manifest) {
   EXPECT_NE(resolved.find("policy_delay = 2"), std::string::npos) << "a default is missing";
   EXPECT_NE(resolved.find("id = \"classic/Pendulum-v1\""), std::string::npos);
   EXPECT_NE(read(dir / "log.txt").find("eval  step 300"), std::string::npos);
+}
+
+// The env's episode measures become columns: env/NAME with one actor, env/ACTOR/NAME with
+// QXplore's two (named by the explorer), eval_NAME and POLICY/eval_NAME for evaluations;
+// MountainCar's x_max lies on its track and at or past the start of every episode
+TEST_F(CliRun, episode_measures_become_columns_named_by_actor_and_policy) {
+  const std::string car = " --set env.id=classic/MountainCarContinuous-v0 --set env.max_episode_steps=50";
+  const auto header_and_first_row = [&](const std::string& name, const std::string& flags) {
+    const auto r = run("run " + data("tiny.toml") + output_flag() + car + " --set run.name=" + name + flags);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    std::istringstream lines(read(out / name / "seed3" / "metrics.csv"));
+    std::string header, row;
+    std::getline(lines, header);
+    std::getline(lines, row);
+    std::vector<std::string> names, values;
+    for (std::istringstream h(header); std::getline(h, names.emplace_back(), ',');) {}
+    for (std::istringstream v(row); std::getline(v, values.emplace_back(), ',');) {}
+    std::map<std::string, std::string> cells;
+    for (std::size_t i = 0; i < names.size() && i < values.size(); ++i) cells[names[i]] = values[i];
+    return cells;
+  };
+  const auto in_track = [](const std::string& cell) {
+    if (cell.empty()) return false;
+    const double x = std::stod(cell);
+    return x >= -0.6 && x <= 0.6;  // starts in [-0.6, -0.4), the track ends at 0.6
+  };
+  const auto one = header_and_first_row("one", "");
+  for (const char* column : {"env/x_max", "eval_x_max"}) {
+    ASSERT_TRUE(one.count(column)) << column;
+    EXPECT_TRUE(in_track(one.at(column))) << column << " = " << one.at(column);
+  }
+  const auto two = header_and_first_row("two", " --set 'explorer={id=\"qxplore-v1\"}'");
+  for (const char* column : {"env/q_actor/x_max", "env/qx_actor/x_max", "eval_x_max", "qx/eval_x_max"}) {
+    ASSERT_TRUE(two.count(column)) << column;
+    EXPECT_TRUE(in_track(two.at(column))) << column << " = " << two.at(column);
+  }
+  EXPECT_FALSE(two.count("env/x_max"));
 }
 
 TEST_F(CliRun, run_folder_records_the_path_and_sha256_of_every_plugin) {
