@@ -125,6 +125,50 @@ void results_table(std::ostream& md, const Groups& groups, const std::string& co
   }
 }
 
+// The columns of the env's episode measures a run has, in its order: each actor's training
+// episodes' (env/NAME, env/ACTOR/NAME), then the evaluations' (eval_NAME, POLICY/eval_NAME).
+std::vector<std::string> measure_columns(const RunRecord& r) {
+  std::set<std::string> names;
+  for (const auto& c : r.columns)
+    if (c.rfind("env/", 0) == 0) names.insert(c.substr(c.rfind('/') + 1));
+  std::vector<std::string> training, evaluation;
+  for (const auto& c : r.columns) {
+    const std::string last = c.substr(c.rfind('/') + 1);
+    if (c.rfind("env/", 0) == 0) training.push_back(c);
+    else if (last.rfind("eval_", 0) == 0 && names.count(last.substr(5))) evaluation.push_back(c);
+  }
+  training.insert(training.end(), evaluation.begin(), evaluation.end());
+  return training;
+}
+
+// Each measure column of each group: its mean over the run and its last row, each mean +/-
+// std over seeds; nothing where no run has a measure.
+void measures_section(std::ostream& md, const Groups& groups) {
+  std::ostringstream rows;
+  for (const auto& [key, members] : groups) {
+    if (members.empty()) continue;
+    for (const auto& column : measure_columns(*members.front())) {
+      std::vector<double> means, finals;
+      for (const auto* r : members) {
+        const auto v = finite(*r, column);
+        if (v.empty()) continue;
+        means.push_back(spread(v).mean);
+        finals.push_back(v.back());
+      }
+      if (means.empty()) continue;
+      rows << "| " << key.first << " | " << key.second << " | `" << column << "` | " << means.size() << " | "
+           << mean_std(spread(means), 3) << " | " << mean_std(spread(finals), 3) << " |\n";
+    }
+  }
+  if (rows.str().empty()) return;
+  md << "\n## Episode measures\n\nWhat the env measured over the episodes beside their return (its README says "
+        "what each measure is): `env/...` over each actor's training episodes, `eval_...` over the greedy "
+        "evaluations. Per seed the mean of the column's rows over the run and its last row, then mean +/- "
+        "population std over seeds.\n\n| task | method | column | seeds | mean over the run | final |\n"
+        "|---|---|---|---|---|---|\n"
+     << rows.str();
+}
+
 // "section.key" -> value for every leaf of a resolved manifest.
 void flatten(const toml::table& t, const std::string& prefix, std::map<std::string, std::string>& out) {
   for (const auto& [k, node] : t) {
@@ -340,6 +384,8 @@ fs::path write_report(const std::vector<RunRecord>& given, const ReportOptions& 
       md << "\n";
     }
   }
+
+  measures_section(md, group_by_task_and_method(runs));
 
   md << "\n## Settings\n\n";
   settings_section(md, group_by_task_and_method(runs));

@@ -160,4 +160,47 @@ TEST_F(CliRun, report_gives_the_runs_numbers_settings_provenance_and_notes) {
   EXPECT_NE(vmd.find("| classic/Pendulum-v1 | epsilon_greedy-v1 | 2 |"), std::string::npos) << vmd;
 }
 
+// The env's episode measures get a table of their own: per method and column, the mean
+// over seeds of each seed's mean over its rows, and of its last row; Pendulum, which
+// measures nothing, has no such section
+TEST_F(CliRun, report_tables_the_episode_measures_of_each_actor_and_evaluation) {
+  const fs::path runs = out / "runs";
+  const std::string car = " --set run.output=" + runs.string() +
+                          " --set env.id=classic/MountainCarContinuous-v0 --set env.max_episode_steps=50";
+  for (int seed : {1, 2})
+    ASSERT_EQ(run("run " + data("tiny.toml") + car + " --set run.name=qx --set 'explorer={ id = \"qxplore-v1\" }'" +
+                  " --set run.seed=" + std::to_string(seed))
+                  .exit_code,
+              0);
+  const auto r = run("report " + runs.string() + " -o " + (out / "study").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string md = read(out / "study" / "REPORT.md");
+  ASSERT_NE(md.find("## Episode measures"), std::string::npos) << md;
+  auto three = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3f", v);
+    return std::string(buf);
+  };
+  for (const char* col : {"env/q_actor/x_max", "env/qx_actor/x_max", "eval_x_max", "qx/eval_x_max"}) {
+    double mean_sum = 0, final_sum = 0;
+    for (int seed : {1, 2}) {
+      const auto v = column(runs / "qx" / ("seed" + std::to_string(seed)) / "metrics.csv", col);
+      ASSERT_FALSE(v.empty());
+      double sum = 0;
+      for (double x : v) sum += x;
+      mean_sum += sum / static_cast<double>(v.size());
+      final_sum += v.back();
+    }
+    const std::string row = std::string("| classic/MountainCarContinuous-v0 | qxplore-v1 | `") + col + "` | 2 | ";
+    const auto at = md.find(row);
+    ASSERT_NE(at, std::string::npos) << "no row for " << col << " in\n" << md;
+    const std::string line = md.substr(at, md.find('\n', at) - at);
+    EXPECT_NE(line.find("| " + three(mean_sum / 2) + " +/- "), std::string::npos) << line;
+    EXPECT_NE(line.find("| " + three(final_sum / 2) + " +/- "), std::string::npos) << line;
+  }
+  ASSERT_EQ(run("run " + data("tiny.toml") + " --set run.output=" + (out / "pendulum").string()).exit_code, 0);
+  ASSERT_EQ(run("report " + (out / "pendulum").string() + " -o " + (out / "pendulum_study").string()).exit_code, 0);
+  EXPECT_EQ(read(out / "pendulum_study" / "REPORT.md").find("## Episode measures"), std::string::npos);
+}
+
 }  // namespace
