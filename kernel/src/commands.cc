@@ -356,6 +356,8 @@ int cmd_render(const RenderArgs& a) {
     for (std::size_t e = 0; e < s.returns.size(); ++e) {
       std::printf("  episode %zu  return %.1f", e, s.returns[e]);
       if (!std::isnan(s.success[e])) std::printf("  success %.0f", s.success[e]);
+      for (std::size_t k = 0; k < x->spec.episode_measures.size(); ++k)
+        std::printf("  %s %.4g", x->spec.episode_measures[k].c_str(), s.measures[e][k]);
       std::printf("\n");
       if (e < s.values.size()) {
         const EpisodeValues& v = s.values[e];

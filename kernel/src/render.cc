@@ -129,6 +129,8 @@ RenderSummary render_episodes(Experiment& x, const std::optional<fs::path>& chec
     }
     s.returns.push_back(ret);
     s.success.push_back(success);
+    s.measures.emplace_back(spec.episode_measures.size(), std::nan(""));
+    env.measure_episode(s.measures.back());
   }
   if (video) {
     // a strip ends on the last state, whichever frames it wanted on the way

@@ -37,6 +37,7 @@ struct RenderSummary {
   std::uintmax_t bytes = 0;
   std::vector<double> returns;  // one per episode
   std::vector<float> success;   // one per episode (NaN where the env reports none)
+  std::vector<std::vector<double>> measures;  // one per episode: the env's episode measures
   std::vector<EpisodeValues> values;  // one per episode with RenderOptions::values
 };
 

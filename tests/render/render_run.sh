@@ -27,6 +27,11 @@ cat "$work/mp4.log"
 rendered=$(awk '/episode 0/ { print $4 }' "$work/mp4.log")
 [[ $rendered == "$eval_return" ]] || fail "rendered return $rendered, final evaluation $eval_return"
 echo "rendered return $rendered equals the final evaluation return"
+# ... and its episode measures the evaluation's (one evaluation episode: its own x_max)
+eval_x_max=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "eval_x_max") c = i } END { printf "%.4g", $c }' "$run_dir/metrics.csv")
+rendered_x_max=$(awk '/episode 0/ { for (i = 1; i < NF; i++) if ($i == "x_max") print $(i + 1) }' "$work/mp4.log")
+[[ -n $rendered_x_max && $rendered_x_max == "$eval_x_max" ]] || fail "rendered x_max '$rendered_x_max', final evaluation $eval_x_max"
+echo "rendered x_max $rendered_x_max equals the final evaluation's"
 
 "$xplore" render "$run_dir" -o "$work/start.gif" --size 96x72 --steps 20 --fps 10 >/dev/null
 [[ $(probe "$work/start.gif") == "gif,96,72,21" ]] || fail "gif: $(probe "$work/start.gif")"
