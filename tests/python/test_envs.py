@@ -90,7 +90,8 @@ def test_the_step_that_ends_an_episode_carries_its_measures():
     *_, info = fetch.step(np.zeros(4, np.float32))
     assert "episode_measures" not in info
     *_, info = fetch.step(np.zeros(4, np.float32))
-    assert set(info["episode_measures"]) == {"object_moved", "grip_object_min", "goal_distance"}
+    assert set(info["episode_measures"]) == {"object_moved", "grip_object_min", "goal_distance", "object_dropped"}
+    assert info["episode_measures"]["object_dropped"] == 0.0
     assert info["episode_measures"]["object_moved"] < 1e-3  # a still arm does not move the block
     assert xplore.make("classic/Pendulum-v1").episode_measures == ()
 

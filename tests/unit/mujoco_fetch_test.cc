@@ -320,6 +320,43 @@ TEST(FetchPush, ScriptedPusherSucceeds) {
   check_scripted(FetchTask::push, [](int) { return make_pusher(); }, 0.9);
 }
 
+// The episode measures of a scripted pusher (it reaches the block, moves it, and leaves it
+// at the goal where it succeeds) against an arm that stays still (the block never moves,
+// the grip never comes nearer than where the block started, at least 0.1 m away in xy)
+TEST(FetchPush, EpisodeMeasuresTellAPusherFromAStillArm) {
+  Fetch env = make_env(FetchTask::push);
+  ASSERT_EQ(env.spec().episode_measures,
+            (std::vector<std::string>{"object_moved", "grip_object_min", "goal_distance", "object_dropped"}));
+  std::vector<float> obs(Fetch::kFlatDim), action(Fetch::kActionDim);
+  std::array<double, 4> m{};
+  for (int e = 0; e < 20; ++e) {
+    for (bool pushing : {true, false}) {
+      env.reset(1000 + e, obs);
+      const double start_goal = std::hypot(obs[28] - obs[3], obs[29] - obs[4], obs[30] - obs[5]);
+      Policy policy = make_pusher();
+      StepResult r;
+      for (int t = 0; t < env.spec().max_episode_steps; ++t) {
+        std::fill(action.begin(), action.end(), 0.0f);
+        if (pushing) policy(View{obs}, t, action);
+        r = env.step(action, obs);
+      }
+      env.measure_episode(m);
+      const double end_goal = std::hypot(obs[28] - obs[3], obs[29] - obs[4], obs[30] - obs[5]);
+      EXPECT_NEAR(m[2], end_goal, 1e-6) << "goal_distance, episode " << e;
+      EXPECT_EQ(m[3], 0.0) << "object_dropped, episode " << e;
+      if (pushing) {
+        EXPECT_LT(m[1], 0.05) << "grip_object_min of the pusher, episode " << e;
+        if (r.is_success == 1.0f) EXPECT_LT(m[2], 0.05);
+        if (start_goal > 0.1) EXPECT_GT(m[0], 0.05) << "object_moved of the pusher, episode " << e;
+      } else {
+        EXPECT_LT(m[0], 1e-3) << "object_moved of a still arm, episode " << e;
+        EXPECT_GT(m[1], 0.09) << "grip_object_min of a still arm, episode " << e;
+        EXPECT_NEAR(m[2], start_goal, 1e-3) << "goal_distance of a still arm, episode " << e;
+      }
+    }
+  }
+}
+
 TEST(FetchSlide, ScriptedSliderSucceeds) {
   check_scripted(FetchTask::slide, [](int) { return make_slider(); }, 0.9);
 }

@@ -106,7 +106,7 @@ Fetch::Fetch(Config config)
   spec_.action = Space::box(kActionDim, -1.0f, 1.0f);
   spec_.max_episode_steps = config_.max_episode_steps;
   spec_.goal = GoalLayout{kGoalDim, kAchievedOffset, kDesiredOffset};
-  spec_.episode_measures = {"object_moved", "grip_object_min", "goal_distance"};
+  spec_.episode_measures = {"object_moved", "grip_object_min", "goal_distance", "object_dropped"};
 }
 
 void Fetch::reset(std::optional<std::uint64_t> seed, std::span<float> observation) {
@@ -152,7 +152,7 @@ void Fetch::reset(std::optional<std::uint64_t> seed, std::span<float> observatio
   mj_forward(m, d);
   const double* object = d->site_xpos + 3 * object_site_;
   std::copy(object, object + 3, object_start_.begin());
-  measures_ = {0.0, std::numeric_limits<double>::infinity(), 0.0};
+  measures_ = {0.0, std::numeric_limits<double>::infinity(), 0.0, 0.0};
   update_measures();
   episode_.begin();
   write_observation(observation);
@@ -219,7 +219,7 @@ void Fetch::load_state(const ArchiveReader& in) {
   // states saved before the env measured its episodes: the measures start from here
   const bool measured = in.has("measures");
   Vec3 object_start{};
-  std::array<double, 3> measures{};
+  std::array<double, 4> measures{};
   if (measured) {
     in.get_doubles("object_start", object_start);
     in.get_doubles("measures", measures);
@@ -234,7 +234,7 @@ void Fetch::load_state(const ArchiveReader& in) {
   } else {
     const double* object = sim_.data()->site_xpos + 3 * object_site_;
     std::copy(object, object + 3, object_start_.begin());
-    measures_ = {0.0, std::numeric_limits<double>::infinity(), 0.0};
+    measures_ = {0.0, std::numeric_limits<double>::infinity(), 0.0, 0.0};
     update_measures();
   }
 }
@@ -247,6 +247,7 @@ void Fetch::update_measures() {
   measures_[0] = std::max(measures_[0], dist(object, object_start_.data()));
   measures_[1] = std::min(measures_[1], dist(grip, object));
   measures_[2] = dist(object, goal_.data());
+  measures_[3] = object[2] < kTableTop ? 1.0 : 0.0;
 }
 
 void Fetch::measure_episode(std::span<double> out) const {

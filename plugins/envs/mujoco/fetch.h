@@ -81,7 +81,8 @@ class Fetch : public Env {
   float compute_reward(std::span<const float> achieved, std::span<const float> desired) const override;
   // object_moved: the furthest the object has been from where it started this episode;
   // grip_object_min: the closest the grip point has come to the object; goal_distance: the
-  // object's distance from the goal now (at an episode's end, where it ended). Metres.
+  // object's distance from the goal now (at an episode's end, where it ended); metres.
+  // object_dropped: 1 when the object's centre is below the table top now (it fell off), else 0.
   void measure_episode(std::span<double> out) const override;
 
   // The goal of the running episode.
@@ -107,7 +108,7 @@ class Fetch : public Env {
   Vec3 goal_{};
   // the episode's measures: where the object started, and measure_episode's three figures
   Vec3 object_start_{};
-  std::array<double, 3> measures_{};
+  std::array<double, 4> measures_{};
   // addresses in the model, looked up once
   int grip_site_ = 0, object_site_ = 0, mocap_ = 0;
   int grip_qpos_ = 0, object_qpos_ = 0;
