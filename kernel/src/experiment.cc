@@ -160,6 +160,9 @@ std::unique_ptr<Experiment> build_experiment(Manifest manifest, const PluginLoad
 
   const int actors = x->explorer->num_actors();
   if (actors < 1) throw ComponentError(describe(x->explorer_ref) + ": num_actors() must be at least 1");
+  // the actors' names become parts of metric columns (env/q_actor/x_max)
+  if (const std::string why = check_actor_names(*x->explorer); !why.empty())
+    throw ComponentError(describe(x->explorer_ref) + ": " + why);
   const std::size_t obs_dim = x->spec.observation.dim(), act_dim = x->spec.action.dim();
   const double bytes = static_cast<double>(ReplayBuffer::bytes_for(t.replay_capacity, obs_dim, act_dim)) * actors;
   std::printf("replay: %d stream%s x %lld transitions x (%zu obs + %zu action) floats = %.1f MiB\n", actors,

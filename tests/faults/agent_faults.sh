@@ -65,6 +65,18 @@ fault explorer batch_inf_reward "$explorer" "make_batch gave a batch with a non-
 fault explorer update_throw "$explorer" "update failed at step 250: injected fault: update_throw"
 fault explorer save_throw "$explorer" "save failed at step 300: injected fault: save_throw"
 
+# two actors of one name would write one metric column twice: refused before any run folder
+set +e
+"$xplore" run "$manifest" --plugin-path "$plugins" --set run.output="$work/alike" --set explorer.fault=actors_named_alike \
+  >"$work/alike.log" 2>&1
+code=$?
+set -e
+[[ $code == 1 ]] || { cat "$work/alike.log"; fail "explorer actors_named_alike: exit $code, expected 1"; }
+grep -qF "error: $explorer: actor_name(1) is 'twin': expected a name of its own" "$work/alike.log" ||
+  { cat "$work/alike.log"; fail "explorer actors_named_alike: message"; }
+[[ ! -e $work/alike ]] || fail "explorer actors_named_alike: a run folder was left"
+matrix+="$(printf '%-9s %-17s -> refused before any run folder' explorer actors_named_alike)"$'\n'
+
 # factories that hang: stopped after run.factory_timeout_s, before any run folder exists
 for section in learner explorer; do
   start=$SECONDS
@@ -81,4 +93,4 @@ for section in learner explorer; do
   matrix+="$(printf '%-9s %-17s -> stopped after 1 s, no run folder' "$section" hang_factory)"$'\n'
 done
 printf '%s' "$matrix"
-echo "16 learner and explorer faults: each named as its component's, checkpoints intact, resumed to the clean run's metrics"
+echo "17 learner and explorer faults: each named as its component's, checkpoints intact, resumed to the clean run's metrics"

@@ -33,4 +33,5 @@ expect fault/FaultyLearner-v0 update_noop 1 update_learns_from_its_batches
 expect fault/FaultyLearner-v0 td_error_bootstraps_terminal 1 td_error_at_terminal_transitions_is_q_minus_reward
 expect fault/FaultyExplorer-v0 none 0
 expect fault/FaultyExplorer-v0 make_batch_blank 1 make_batch_writes_every_row_from_the_streams
+expect fault/FaultyExplorer-v0 actors_named_alike 1 actors_declared_and_actions_inside_space
 ((failures == 0)) || { echo "$failures case(s) judged wrongly"; exit 1; }

@@ -150,7 +150,11 @@ class FaultyExplorer : public Explorer {
     // Gaussian noise is for continuous actions
     if (!ctx.spec.action.is_box()) throw std::invalid_argument("fault/FaultyExplorer-v0 needs a box action space");
   }
-  int num_actors() const override { return 1; }
+  // actors_named_alike: two actors (both act alike on stream 0's data), both called "twin"
+  int num_actors() const override { return fault_ == "actors_named_alike" ? 2 : 1; }
+  std::string actor_name(int actor) const override {
+    return fault_ == "actors_named_alike" ? "twin" : Explorer::actor_name(actor);
+  }
   void act(int, std::span<const float> obs, std::span<float> action) override {
     const std::int64_t step = observed_ + 1;  // act comes before this iteration's observe
     if (faulty("act_throw", step)) throw std::runtime_error("injected fault: act_throw");
@@ -220,7 +224,7 @@ XPLORE_PLUGIN("faulty_agents", "1.0.0", registry) {
                        });
   ParamSchema explorer;
   add_fault_params(explorer, {"act_throw", "act_nan", "observe_throw", "make_batch_throw", "batch_inf_reward",
-                              "update_throw", "save_throw", "make_batch_blank"});
+                              "update_throw", "save_throw", "make_batch_blank", "actors_named_alike"});
   registry.add_explorer("fault/FaultyExplorer-v0", "greedy + Gaussian noise with one injected fault", explorer,
                         [](const Params& p, const ExplorerContext& ctx) -> std::unique_ptr<Explorer> {
                           hang_if(p);

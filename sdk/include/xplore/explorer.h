@@ -78,6 +78,11 @@ class Explorer {
   virtual void load(const ArchiveReader& in) = 0;
 };
 
+// "" when the explorer's actors have names fit for metric columns (with several actors:
+// each non-empty, without ',', '/', quotes or spaces, and no two alike); else what is
+// wrong, naming the actor.
+std::string check_actor_names(const Explorer& explorer);
+
 // Helper for explorers with one actor: a batch drawn uniformly from stream 0.
 void sample_uniform(const ReplayBuffer& stream, Rng& rng, Batch& batch);
 

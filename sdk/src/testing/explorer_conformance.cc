@@ -84,6 +84,7 @@ class ExplorerConformance : public ::testing::TestWithParam<ExplorerCase> {};
 TEST_P(ExplorerConformance, actors_declared_and_actions_inside_space) {
   World w(GetParam(), 1);
   ASSERT_GE(w.rig.explorer->num_actors(), 1);
+  EXPECT_EQ(check_actor_names(*w.rig.explorer), "") << "the actors' names make metric columns";
   const auto& spec = GetParam().spec;
   std::vector<float> action(spec.action.dim());
   Batch probe(20, spec.observation.dim(), spec.action.dim());
