@@ -17,7 +17,7 @@ rm -rf "$work" && mkdir -p "$work"
   { cat "$work/train.log"; echo "FAIL: training"; exit 1; }
 run=$work/mujoco_trained/seed1
 mean_return() {  # the mean of the "episode N  return R" lines of xplore render
-  awk '/episode [0-9]+ +return/ { s += $NF; n++ } END { if (n == 0) exit 1; printf "%.1f", s / n }' "$1"
+  awk '/episode [0-9]+ +return/ { for (i = 1; i < NF; i++) if ($i == "return") { s += $(i + 1); n++ } } END { if (n == 0) exit 1; printf "%.1f", s / n }' "$1"
 }
 "$xplore" render "$run" -o "$work/mujoco.png" --frames 2 --episodes 2 >"$work/mujoco.txt" 2>&1 ||
   { cat "$work/mujoco.txt"; echo "FAIL: render in MuJoCo"; exit 1; }
