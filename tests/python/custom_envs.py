@@ -7,7 +7,8 @@ import numpy as np
 
 
 class Walk(gymnasium.Env):
-    """Moves x by the action (in [-1, 1]); reward -|x - 5|; terminates within 0.5 of 5."""
+    """Moves x by the action (in [-1, 1]); reward -|x - 5|; terminates within 0.5 of 5. A
+    step's info has is_success and x (reset's has neither)."""
 
     def __init__(self, fail_at: int = 0, start: float = 0.0):
         self.observation_space = gymnasium.spaces.Box(-10.0, 10.0, shape=(1,), dtype=np.float32)
@@ -27,7 +28,7 @@ class Walk(gymnasium.Env):
             raise ValueError(f"the walk was told to fail at step {self.t}")
         self.x = float(np.clip(self.x + float(np.asarray(action).reshape(-1)[0]), -10, 10))
         done = abs(self.x - 5.0) < 0.5
-        return np.array([self.x], np.float32), -abs(self.x - 5.0), done, False, {"is_success": done}
+        return np.array([self.x], np.float32), -abs(self.x - 5.0), done, False, {"is_success": done, "x": self.x}
 
 
 class DictWalk(Walk):

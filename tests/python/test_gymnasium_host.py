@@ -88,3 +88,31 @@ def test_a_run_that_fails_in_python_stops_naming_the_env_and_the_step(tmp_path):
     text = out.stdout + out.stderr
     assert "env 'gymnasium/Env-v0': step failed at step 30" in text, text
     assert "ValueError: the walk was told to fail at step 30" in text, text
+
+
+def test_info_keys_become_episode_measures_in_python_and_in_a_run(tmp_path):
+    sys.path.insert(0, str(HERE))
+    env = xplore.make("gymnasium/Env-v0", entry_point="custom_envs:Walk", max_episode_steps=3, measures="x")
+    assert env.episode_measures == ("x",)
+    env.reset(seed=0)
+    assert np.isnan(env.measure_episode()["x"])  # reset's info has no x
+    for t in range(3):
+        obs, *_, terminated, truncated, info = env.step(np.ones(1, np.float32))
+        assert env.measure_episode()["x"] == pytest.approx(float(obs[0]))
+    assert truncated and info["episode_measures"]["x"] == pytest.approx(float(obs[0]))
+    with pytest.raises(ValueError, match=r"measures.*'X'.*lower-case"):
+        xplore.make("gymnasium/Env-v0", entry_point="custom_envs:Walk", max_episode_steps=3, measures="X")
+    missing = xplore.make("gymnasium/Env-v0", entry_point="custom_envs:Walk", max_episode_steps=3, measures="x, y")
+    missing.reset(seed=0)
+    with pytest.raises(RuntimeError, match=r"step 1: info has no 'y', which `measures` names"):
+        missing.step(np.ones(1, np.float32))
+    # through the kernel: env/x (training) and eval_x (evaluation) columns, on the track
+    manifest = HERE.parents[0] / "cli" / "data" / "tiny.toml"
+    out = cli("run", str(manifest), "--set", f"run.output={tmp_path}",
+              "--set", 'env={ id = "gymnasium/Env-v0", entry_point = "custom_envs:Walk", max_episode_steps = 20, '
+                       'measures = "x" }')
+    assert out.returncode == 0, out.stdout + out.stderr
+    import pandas
+    metrics = pandas.read_csv(next(tmp_path.rglob("metrics.csv")))
+    for column in ("env/x", "eval_x"):
+        assert metrics[column].between(-10, 10).all(), metrics[column]

@@ -247,6 +247,26 @@ class GymnasiumEnv final : public Env {
     spec_.max_episode_steps = limit;
     reset_ = check(PyObject_GetAttrString(env_.get(), "reset"), name_);
     step_ = check(PyObject_GetAttrString(env_.get(), "step"), name_);
+    spec_.episode_measures = c.measures;
+    measures_.assign(c.measures.size(), std::nan(""));
+  }
+
+  // The measures' latest values from an info dict: every key must be there after a step
+  // (`required`); reset's info may leave a key out, which then stays NaN until the first step.
+  void read_measures(PyObject* info, bool required) {
+    for (std::size_t k = 0; k < measures_.size(); ++k) {
+      const std::string& key = spec_.episode_measures[k];
+      PyObject* value = PyDict_Check(info) ? PyDict_GetItemString(info, key.c_str()) : nullptr;
+      if (!value) {
+        if (required)
+          throw std::runtime_error(name_ + ": step " + std::to_string(steps_) + ": info has no '" + key +
+                                   "', which `measures` names (the env must give it at every step)");
+        measures_[k] = std::nan("");
+        continue;
+      }
+      Ref number = check(PyNumber_Float(value), name_ + ": info['" + key + "'] is not a number");
+      measures_[k] = PyFloat_AsDouble(number.get());
+    }
   }
 
 
@@ -270,6 +290,7 @@ class GymnasiumEnv final : public Env {
     write_observation(PyTuple_GetItem(out.get(), 0), observation);
     started_ = running_ = true;
     steps_ = 0;
+    read_measures(PyTuple_GetItem(out.get(), 1), false);
   }
 
   StepResult step(std::span<const float> action, std::span<float> observation) override {
@@ -295,8 +316,15 @@ class GymnasiumEnv final : public Env {
     if (PyDict_Check(info))
       if (PyObject* success = PyDict_GetItemString(info, "is_success"))
         r.is_success = PyObject_IsTrue(success) == 1 ? 1.0f : 0.0f;
+    read_measures(info, true);
     if (r.terminated || r.truncated) running_ = false;
     return r;
+  }
+
+  // The latest values of the info keys `measures` names (NaN before a step gave them).
+  void measure_episode(std::span<double> out) const override {
+    check_size(out.size(), measures_.size(), "measure buffer");
+    std::copy(measures_.begin(), measures_.end(), out.begin());
   }
 
   // Draws at the env's own size (the size asked for is a hint Gymnasium has no way to pass).
@@ -356,6 +384,7 @@ class GymnasiumEnv final : public Env {
   std::int64_t obs_start_ = 0, act_start_ = 0;
   bool started_ = false, running_ = false;
   int steps_ = 0;
+  std::vector<double> measures_;  // the latest values of the info keys `measures` names
 };
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "xplore/env.h"
 #include "xplore/params.h"
@@ -21,6 +22,7 @@ struct Config {
   const Params* kwargs = nullptr;  // keyword arguments for gymnasium.make or the entry point
   int max_episode_steps = 0;       // 0: the env's registered limit
   bool flatten = false;            // wrap a Dict/Tuple observation in FlattenObservation
+  std::vector<std::string> measures;  // info keys whose latest values are the episode measures
   std::string name;                // "gymnasium/Env-v0 (Pendulum-v1)", for messages
 };
 

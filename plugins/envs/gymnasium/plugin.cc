@@ -30,6 +30,8 @@ ParamSchema schema() {
   s.add_string("imports", "", "modules to import first (comma separated), e.g. ones that register ids");
   s.add_int("max_episode_steps", 0, "truncate after this many steps; 0: the limit Gymnasium registered").at_least(0);
   s.add_bool("flatten", false, "flatten a Dict or Tuple observation (gymnasium.wrappers.FlattenObservation)");
+  s.add_string("measures", "",
+               "info keys (comma separated) whose latest numbers are the episode measures, e.g. \"x_position\"");
   s.add_string("python", "",
                "the python whose environment an embedded interpreter uses (default: XPLORE_PYTHON, then "
                "VIRTUAL_ENV's, then the build's)");
@@ -86,6 +88,15 @@ std::unique_ptr<Env> make_env(const Params& p) {
   c.imports = p.get_string("imports");
   c.max_episode_steps = static_cast<int>(p.get_int("max_episode_steps"));
   c.flatten = p.get_bool("flatten");
+  for (std::string rest = p.get_string("measures"); !rest.empty();) {
+    const auto comma = rest.find(',');
+    std::string key = rest.substr(0, comma);
+    key.erase(0, key.find_first_not_of(' '));
+    key.erase(key.find_last_not_of(' ') + 1);
+    if (!key.empty()) c.measures.push_back(key);
+    rest = comma == std::string::npos ? "" : rest.substr(comma + 1);
+  }
+  if (const std::string why = check_measure_names(c.measures); !why.empty()) throw ParamError("measures", why);
   c.python = p.get_string("python").empty() ? default_python() : p.get_string("python");
   c.name = "gymnasium/Env-v0 (" + (c.id.empty() ? c.entry_point : c.id) + ")";
   std::string error;

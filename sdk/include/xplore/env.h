@@ -105,9 +105,10 @@ class Env {
   }
 
   // Optional: the figures named in spec().episode_measures for the episode so far (since
-  // the last reset), one per name into `out` (as many values as names). The kernel reads
-  // them after the step that ends an episode and averages them over the episodes between
-  // two metrics rows. They are part of the episode's state: an env that saves its state
+  // the last reset), one per name into `out` (as many values as names): finite once the
+  // episode has taken a step (right after reset, NaN for one the env has no value of yet).
+  // The kernel reads them after the step that ends an episode and averages them over the
+  // episodes between two metrics rows. They are part of the episode's state: an env that saves its state
   // mid-episode saves them too, so a resumed episode measures what it would have.
   virtual void measure_episode(std::span<double> out) const { (void)out; }
 
