@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: MIT
 # Faults of learners and explorers, injected by a test plugin (faulty_agents.cc): an
 # exception from act, update, td_error, make_batch, observe and save, a non-finite action,
-# TD error, batch reward and loss, a factory that hangs. Each run must stop with exit 1
+# TD error, batch reward and loss, a factory that hangs; and two actors of one name, which
+# must be refused before any run folder exists. Each faulty run must stop with exit 1
 # and an error naming the plugin, its file, the component that made the fault, the call
 # and the step; keep the error in log.txt and its checkpoints as they were; and `xplore
 # resume` without the fault must reach the same metrics as a run that never failed.

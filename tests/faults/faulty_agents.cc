@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: MIT
 // A test plugin with a learner and an explorer that each inject one fault on purpose, at
 // a chosen step, so the kernel's attribution can be checked: an exception from any call,
-// a non-finite action, TD error, batch reward or loss, a factory that hangs; and two
-// that only the conformance suites can see (an update that learns nothing, a make_batch
-// that writes nothing), so those suites are shown to fail them. Without a
+// a non-finite action, TD error, batch reward or loss, a factory that hangs, two actors
+// given one name; and two that only the conformance suites can see (an update that
+// learns nothing, a make_batch that writes nothing), so those suites are shown to fail
+// them. Without a
 // fault both are small but real: a linear Q-function with a linear tanh policy trained by
 // TD, and a one-actor explorer that adds Gaussian noise to the learner's greedy action
 // and asks the learner for TD errors, as QXplore does.
