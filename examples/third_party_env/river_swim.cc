@@ -2,7 +2,9 @@
 // An example third-party env: RiverSwim (Strehl and Littman, 2008), the classic hard
 // exploration chain. Swimming left always works and pays a pittance at the left bank;
 // swimming right fights the current and pays well only at the far bank, so a policy that
-// dithers settles for the pittance. Observations are one-hot states.
+// dithers settles for the pittance. Observations are one-hot states; the episode measure
+// furthest_cell (how far right the swimmer got) shows how far exploration reached.
+#include <algorithm>
 #include <memory>
 
 #include "xplore/episode_guard.h"
@@ -20,6 +22,7 @@ class RiverSwim : public xplore::Env {
     spec_.observation = xplore::Space::box(static_cast<std::size_t>(states_), 0.0f, 1.0f);
     spec_.action = xplore::Space::discrete(2);  // 0: swim left, 1: swim right
     spec_.max_episode_steps = static_cast<int>(p.get_int("max_episode_steps"));
+    spec_.episode_measures = {"furthest_cell"};  // the kernel's env/furthest_cell column
   }
 
   const xplore::EnvSpec& spec() const override { return spec_; }
@@ -28,6 +31,7 @@ class RiverSwim : public xplore::Env {
     guard_.check_size("observation buffer", observation.size(), spec_.observation.dim());
     if (seed) rng_ = xplore::Rng(*seed);
     state_ = 1 + static_cast<int>(rng_.integer(2));  // state 1 or 2, as the original
+    furthest_ = state_;
     guard_.begin();
     write(observation);
   }
@@ -52,16 +56,21 @@ class RiverSwim : public xplore::Env {
         state_ += u < 0.35f ? 1 : (u < 0.95f ? 0 : -1);
       }
     }
+    furthest_ = std::max(furthest_, state_);
     r.truncated = guard_.count_step(spec_.max_episode_steps);
     guard_.end_if(r.truncated);
     write(observation);
     return r;
   }
 
+  // the furthest cell right this episode so far: part of the state save_state writes
+  void measure_episode(std::span<double> out) const override { out[0] = furthest_; }
+
   bool save_state(xplore::ArchiveWriter& out) const override {
     guard_.save(out);
     out.put_rng("rng", rng_);
     out.put_u64("state", static_cast<std::uint64_t>(state_));
+    out.put_u64("furthest", static_cast<std::uint64_t>(furthest_));
     return true;
   }
 
@@ -70,11 +79,13 @@ class RiverSwim : public xplore::Env {
     guard.load(in);
     xplore::Rng rng;
     in.get_rng("rng", rng);
-    const auto state = in.get_u64("state");
-    if (state >= static_cast<std::uint64_t>(states_)) throw xplore::ArchiveError("example/RiverSwim-v0: state out of range");
+    const auto state = in.get_u64("state"), furthest = in.get_u64("furthest");
+    if (state >= static_cast<std::uint64_t>(states_) || furthest >= static_cast<std::uint64_t>(states_) || furthest < state)
+      throw xplore::ArchiveError("example/RiverSwim-v0: state out of range");
     guard_ = guard;
     rng_ = rng;
     state_ = static_cast<int>(state);
+    furthest_ = static_cast<int>(furthest);
   }
 
  private:
@@ -87,6 +98,7 @@ class RiverSwim : public xplore::Env {
   xplore::EpisodeGuard guard_;
   xplore::Rng rng_;
   int state_ = 1;
+  int furthest_ = 1;  // the furthest cell right this episode
 };
 
 xplore::ParamSchema schema() {
