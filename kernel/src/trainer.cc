@@ -177,6 +177,7 @@ std::string Trainer::read_measures(Env& env, const std::string& who, std::vector
 }
 
 void Trainer::record_measures(std::size_t i) {
+  if (measure_values_.empty()) return;  // the env measures nothing: nothing to do at each episode's end
   auto& a = actors_[i];
   const std::string who = "actor " + std::to_string(i);
   if (const std::string bad = read_measures(*a.env, who, measure_values_); !bad.empty()) {

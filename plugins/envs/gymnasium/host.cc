@@ -191,15 +191,8 @@ class GymnasiumEnv final : public Env {
   void init(const Config& c) {
     numpy_ = check(PyImport_ImportModule("numpy"), name_ + ": import numpy");
     Ref gymnasium = check(PyImport_ImportModule("gymnasium"), name_ + ": import gymnasium");
-    std::string imports = c.imports;
-    while (!imports.empty()) {
-      const auto comma = imports.find(',');
-      std::string module = imports.substr(0, comma);
-      module.erase(0, module.find_first_not_of(' '));
-      module.erase(module.find_last_not_of(' ') + 1);
-      if (!module.empty()) check(PyImport_ImportModule(module.c_str()), name_ + ": import " + module);
-      imports = comma == std::string::npos ? "" : imports.substr(comma + 1);
-    }
+    for (const std::string& module : comma_list(c.imports))
+      check(PyImport_ImportModule(module.c_str()), name_ + ": import " + module);
     Ref kwargs = c.kwargs ? to_dict(*c.kwargs) : check(PyDict_New(), "kwargs");
     Ref made;
     if (!c.id.empty()) {

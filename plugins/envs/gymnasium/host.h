@@ -4,6 +4,7 @@
 // after making Python's symbols available (plugin.cc says how).
 #pragma once
 
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <vector>
@@ -25,6 +26,19 @@ struct Config {
   std::vector<std::string> measures;  // info keys whose latest values are the episode measures
   std::string name;                // "gymnasium/Env-v0 (Pendulum-v1)", for messages
 };
+
+// The non-empty items of a comma-separated list, each without its surrounding spaces
+// ("numpy, my_envs" -> numpy, my_envs): the manifest's imports and measures.
+inline std::vector<std::string> comma_list(const std::string& text) {
+  std::vector<std::string> items;
+  for (std::size_t start = 0; start <= text.size();) {
+    const std::size_t comma = std::min(text.find(',', start), text.size());
+    const std::size_t first = text.find_first_not_of(' ', start);
+    if (first < comma) items.push_back(text.substr(first, text.find_last_not_of(' ', comma - 1) + 1 - first));
+    start = comma + 1;
+  }
+  return items;
+}
 
 // Signature of the host's one export, xplore_gymnasium_host_make.
 using MakeFunction = Env* (*)(const Config& config, std::string& error);

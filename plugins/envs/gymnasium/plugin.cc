@@ -20,6 +20,7 @@ namespace {
 
 using namespace xplore;
 using xplore::gymnasium_host::Config;
+using xplore::gymnasium_host::comma_list;
 using xplore::gymnasium_host::MakeFunction;
 
 ParamSchema schema() {
@@ -88,14 +89,7 @@ std::unique_ptr<Env> make_env(const Params& p) {
   c.imports = p.get_string("imports");
   c.max_episode_steps = static_cast<int>(p.get_int("max_episode_steps"));
   c.flatten = p.get_bool("flatten");
-  for (std::string rest = p.get_string("measures"); !rest.empty();) {
-    const auto comma = rest.find(',');
-    std::string key = rest.substr(0, comma);
-    key.erase(0, key.find_first_not_of(' '));
-    key.erase(key.find_last_not_of(' ') + 1);
-    if (!key.empty()) c.measures.push_back(key);
-    rest = comma == std::string::npos ? "" : rest.substr(comma + 1);
-  }
+  c.measures = comma_list(p.get_string("measures"));
   if (const std::string why = check_measure_names(c.measures); !why.empty()) throw ParamError("measures", why);
   c.python = p.get_string("python").empty() ? default_python() : p.get_string("python");
   c.name = "gymnasium/Env-v0 (" + (c.id.empty() ? c.entry_point : c.id) + ")";
